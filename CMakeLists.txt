@@ -1,0 +1,55 @@
+cmake_minimum_required(VERSION 3.25)
+project(smoothsim VERSION 0.1.0 LANGUAGES CXX)
+
+# --- Global settings ---------------------------------------------------------------------------
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(SMOOTHSIM_WERROR "Treat warnings as errors (on in CI)" OFF)
+if(DEFINED ENV{CI} AND "$ENV{CI}" STREQUAL "true")
+  set(SMOOTHSIM_WERROR ON CACHE BOOL "" FORCE)
+endif()
+option(SMOOTHSIM_BUILD_TESTS "Build the Catch2 test suite" ON)
+option(SMOOTHSIM_BUILD_BENCH "Build the benchmarks in bench/" ON)
+
+add_library(smoothsim_warnings INTERFACE)
+target_compile_options(smoothsim_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+                       -Wnon-virtual-dtor -Wcast-align -Woverloaded-virtual -Wnull-dereference)
+if(SMOOTHSIM_WERROR)
+  target_compile_options(smoothsim_warnings INTERFACE -Werror)
+endif()
+
+# --- Third-party dependencies (all from Debian's packages; run.sh installs them) ----------------
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
+find_package(fmt REQUIRED)
+find_package(OpenMP)
+
+include(cmake/SmoothsimModule.cmake)
+include(cmake/GitRevision.cmake)
+
+# --- Modules, in dependency order (DESIGN.md §1: data flows left to right) ----------------------
+#   kinematics -> calibration,  kinematics -> toolpath -> removal,  metrology -> removal,
+#   everything -> experiments.  A module never includes a module listed after it.
+set(SMOOTHSIM_CORE_MODULES kinematics metrology calibration toolpath removal)
+foreach(module IN LISTS SMOOTHSIM_CORE_MODULES)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+    add_subdirectory(${module})
+  endif()
+endforeach()
+add_subdirectory(experiments)
+
+if(SMOOTHSIM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SMOOTHSIM_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
+endif()

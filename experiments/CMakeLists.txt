@@ -1,0 +1,20 @@
+# The command line: thin commands over the core (STYLE.md "Experiments are thin").
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+# Each subcommand lives in its own command_<name>.cpp and is registered in main.cpp.
+file(GLOB SMOOTHSIM_COMMAND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/command_*.cpp)
+add_library(smoothsim_cli STATIC cli_util.cpp ${SMOOTHSIM_COMMAND_SOURCES})
+target_include_directories(smoothsim_cli PUBLIC ${PROJECT_SOURCE_DIR} ${SMOOTHSIM_GENERATED_DIR})
+target_link_libraries(smoothsim_cli PUBLIC CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt
+                      PRIVATE smoothsim_warnings)
+add_dependencies(smoothsim_cli smoothsim_git_revision)
+# Link every module (and io target) that exists so far, in dependency order.
+foreach(module IN ITEMS kinematics metrology metrology_io calibration calibration_io toolpath removal)
+  if(TARGET smoothsim_${module})
+    target_link_libraries(smoothsim_cli PUBLIC smoothsim::${module})
+  endif()
+endforeach()
+
+add_executable(smoothsim main.cpp)
+target_link_libraries(smoothsim PRIVATE smoothsim_cli smoothsim_warnings)

@@ -1,0 +1,43 @@
+#include "experiments/cli_util.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+namespace smoothsim::cli {
+
+std::vector<double> parseDoubleList(std::string_view text,
+                                    std::string_view option,
+                                    int expected_count) {
+  std::vector<double> values;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const std::size_t comma = std::min(text.find(',', start), text.size());
+    std::string cell(text.substr(start, comma - start));
+    // Trim blanks so "1, 2, 3" is accepted.
+    const auto first = cell.find_first_not_of(" \t");
+    const auto last = cell.find_last_not_of(" \t");
+    cell = first == std::string::npos ? "" : cell.substr(first, last - first + 1);
+    double value = 0.0;
+    const auto [ptr, ec] = std::from_chars(cell.data(), cell.data() + cell.size(), value);
+    if (cell.empty() || ec != std::errc() || ptr != cell.data() + cell.size() ||
+        !std::isfinite(value)) {
+      throw std::invalid_argument(fmt::format("{}: '{}' is not a finite number (in '{}')", option,
+                                              cell, text));
+    }
+    values.push_back(value);
+    start = comma + 1;
+  }
+  if (expected_count >= 0 && static_cast<int>(values.size()) != expected_count) {
+    throw std::invalid_argument(fmt::format("{}: expected {} comma-separated values, got {} ('{}')",
+                                            option, expected_count, values.size(), text));
+  }
+  return values;
+}
+
+void printJson(const nlohmann::json& j) { std::puts(j.dump(2).c_str()); }
+
+}  // namespace smoothsim::cli

@@ -1,0 +1,11 @@
+#pragma once
+// Registration of every subcommand. Each add*Command lives in experiments/command_<name>.cpp and
+// attaches one subcommand (with its options and callback) to the given parent.
+
+#include <CLI/CLI.hpp>
+
+namespace smoothsim::cli {
+
+// Commands are added here as their modules land (one line each, in pipeline order).
+
+}  // namespace smoothsim::cli

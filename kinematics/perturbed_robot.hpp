@@ -1,0 +1,49 @@
+#pragma once
+// The error-perturbed "true" robot (DESIGN.md §1, §4.1): geometric errors (a RobotModel) plus
+// non-geometric effects DH cannot absorb. Toolpath executes on it; calibration fills it.
+
+#include "kinematics/robot_model.hpp"
+
+#include <array>
+#include <vector>
+
+namespace smoothsim::kinematics {
+
+/// Lumped-mass gravity model and joint compliance: each joint j deflects by
+/// Δq_j = compliance_j · τ_j(q), τ_j the gravity torque about axis j of every mass distal to it.
+struct GravityCompliance {
+  std::array<double, kNumJoints> link_mass_kg{};         ///< mass of link i (moves with joint i)
+  std::array<Eigen::Vector3d, kNumJoints> link_com_m{};  ///< centre of mass of link i in frame i
+  double payload_kg = 0.0;                               ///< mass at the tool point
+  Eigen::Vector3d gravity_base_m_s2{0.0, 0.0, -9.80665};  ///< gravity in the base frame
+  std::array<double, kNumJoints> compliance_rad_per_Nm{};  ///< 0 = rigid joint
+};
+
+/// One harmonic of a periodic transmission (gear) error: Δq_j += amplitude·sin(harmonic·q_j + phase).
+struct GearHarmonic {
+  double amplitude_rad = 0.0;
+  double harmonic = 1.0;  ///< cycles per joint revolution
+  double phase_rad = 0.0;
+};
+
+struct PerturbedRobot {
+  RobotModel geometric;                                    ///< nominal + geometric errors
+  GravityCompliance compliance;                            ///< gravity-driven joint deflection
+  std::array<std::vector<GearHarmonic>, kNumJoints> gear;  ///< per-joint periodic errors
+};
+
+/// Gravity torque τ_j [N·m] about each joint axis at q for the lumped masses (geometric model).
+JointVector gravityTorques(const RobotModel& model,
+                           const GravityCompliance& compliance,
+                           const JointVector& q);
+
+/// The joint angles the arm really has when commanded q: q + gear(q) + compliance·τ(q).
+JointVector effectiveJointAngles(const PerturbedRobot& robot, const JointVector& q);
+
+/// world_T_tool the true robot reaches when commanded q.
+Pose toolPose(const PerturbedRobot& robot, const JointVector& q);
+
+/// A PerturbedRobot without errors: geometric = model, no compliance, no gear errors.
+PerturbedRobot exactRobot(const RobotModel& model);
+
+}  // namespace smoothsim::kinematics

@@ -1,0 +1,6 @@
+# smoothsim::metrology — Surface, detrend, FFT band-pass, statistics, PSDs (pure core).
+# FFTW is private to this module (fft.cpp). File formats live in metrology/io (separate target).
+smoothsim_module(NAME metrology
+  SOURCES fft.cpp
+  PUBLIC_DEPS Eigen3::Eigen
+  PRIVATE_DEPS PkgConfig::FFTW3)

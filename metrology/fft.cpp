@@ -1,0 +1,102 @@
+#include "metrology/fft.hpp"
+
+#include <fftw3.h>
+
+#include <cassert>
+#include <cstring>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+
+namespace smoothsim::metrology {
+namespace {
+// FFTW's planner is not thread-safe; only fftw_execute* is (FFTW manual §5.4).
+std::mutex& plannerMutex() {
+  static std::mutex m;
+  return m;
+}
+}  // namespace
+
+struct Fft2d::Impl {
+  Eigen::Index ny = 0;
+  Eigen::Index nx = 0;
+  double* real = nullptr;
+  fftw_complex* spectrum = nullptr;
+  fftw_plan forward_plan = nullptr;
+  fftw_plan inverse_plan = nullptr;
+
+  ~Impl() {
+    std::lock_guard<std::mutex> lock(plannerMutex());
+    if (forward_plan) fftw_destroy_plan(forward_plan);
+    if (inverse_plan) fftw_destroy_plan(inverse_plan);
+    fftw_free(real);
+    fftw_free(spectrum);
+  }
+};
+
+Fft2d::Fft2d(Eigen::Index ny, Eigen::Index nx, bool measure) : impl_(std::make_unique<Impl>()) {
+  if (ny < 1 || nx < 1) {
+    throw std::invalid_argument("Fft2d: size must be at least 1 x 1, got " + std::to_string(ny) +
+                                " x " + std::to_string(nx));
+  }
+  impl_->ny = ny;
+  impl_->nx = nx;
+  const std::size_t n_real = static_cast<std::size_t>(ny * nx);
+  const std::size_t n_complex = static_cast<std::size_t>(ny * (nx / 2 + 1));
+  impl_->real = fftw_alloc_real(n_real);
+  impl_->spectrum = fftw_alloc_complex(n_complex);
+  if (!impl_->real || !impl_->spectrum) throw std::bad_alloc();
+  const unsigned flags = measure ? FFTW_MEASURE : FFTW_ESTIMATE;
+  std::lock_guard<std::mutex> lock(plannerMutex());
+  impl_->forward_plan = fftw_plan_dft_r2c_2d(static_cast<int>(ny), static_cast<int>(nx),
+                                             impl_->real, impl_->spectrum, flags);
+  // c2r destroys its input; we always copy into the private buffer first.
+  impl_->inverse_plan = fftw_plan_dft_c2r_2d(static_cast<int>(ny), static_cast<int>(nx),
+                                             impl_->spectrum, impl_->real, flags);
+  if (!impl_->forward_plan || !impl_->inverse_plan) {
+    throw std::runtime_error("Fft2d: FFTW could not plan a transform of this size");
+  }
+}
+
+Fft2d::~Fft2d() = default;
+Fft2d::Fft2d(Fft2d&&) noexcept = default;
+Fft2d& Fft2d::operator=(Fft2d&&) noexcept = default;
+
+Eigen::Index Fft2d::rows() const { return impl_->ny; }
+Eigen::Index Fft2d::cols() const { return impl_->nx; }
+
+void Fft2d::forward(const Eigen::Ref<const RealGrid>& in, ComplexGrid& out) {
+  if (in.rows() != impl_->ny || in.cols() != impl_->nx) {
+    throw std::invalid_argument("Fft2d::forward: expected " + std::to_string(impl_->ny) + " x " +
+                                std::to_string(impl_->nx) + ", got " + std::to_string(in.rows()) +
+                                " x " + std::to_string(in.cols()));
+  }
+  Eigen::Map<RealGrid>(impl_->real, impl_->ny, impl_->nx) = in;
+  fftw_execute(impl_->forward_plan);
+  const Eigen::Index half = impl_->nx / 2 + 1;
+  out.resize(impl_->ny, half);
+  static_assert(sizeof(std::complex<double>) == sizeof(fftw_complex));
+  std::memcpy(static_cast<void*>(out.data()), impl_->spectrum,
+              sizeof(fftw_complex) * static_cast<std::size_t>(impl_->ny * half));
+}
+
+void Fft2d::inverse(const ComplexGrid& in, RealGrid& out) {
+  const Eigen::Index half = impl_->nx / 2 + 1;
+  if (in.rows() != impl_->ny || in.cols() != half) {
+    throw std::invalid_argument("Fft2d::inverse: expected a " + std::to_string(impl_->ny) + " x " +
+                                std::to_string(half) + " half-spectrum, got " +
+                                std::to_string(in.rows()) + " x " + std::to_string(in.cols()));
+  }
+  std::memcpy(impl_->spectrum, static_cast<const void*>(in.data()),
+              sizeof(fftw_complex) * static_cast<std::size_t>(impl_->ny * half));
+  fftw_execute(impl_->inverse_plan);
+  out = Eigen::Map<const RealGrid>(impl_->real, impl_->ny, impl_->nx);
+}
+
+double fftFrequency(Eigen::Index k, Eigen::Index n, double d) {
+  assert(n > 0 && d > 0);
+  const Eigen::Index kk = (k <= (n - 1) / 2) ? k : k - n;
+  return static_cast<double>(kk) / (static_cast<double>(n) * d);
+}
+
+}  // namespace smoothsim::metrology

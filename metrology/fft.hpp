@@ -1,0 +1,49 @@
+#pragma once
+// RAII wrapper over FFTW 2-D real<->complex plans (STYLE.md §11). FFTW stays private to fft.cpp.
+// Plan once, execute many times. Planning is not thread-safe (guarded by a global mutex inside);
+// execute() on distinct plans is.
+
+#include <Eigen/Core>
+
+#include <complex>
+#include <memory>
+
+namespace smoothsim::metrology {
+
+/// Row-major complex half-spectrum: ny rows × (nx/2 + 1) columns (FFTW r2c layout).
+using ComplexGrid =
+    Eigen::Array<std::complex<double>, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+using RealGrid = Eigen::Array<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+/// A forward (r2c) and backward (c2r) 2-D plan pair of one size, with its own aligned buffers.
+/// Unnormalised like FFTW: inverse(forward(x)) = nx·ny·x.
+class Fft2d {
+ public:
+  /// Plans ny rows × nx columns (both ≥ 1). `measure` uses FFTW_MEASURE (slower to plan, faster to
+  /// run: worth it when one size is executed many times), else FFTW_ESTIMATE.
+  Fft2d(Eigen::Index ny, Eigen::Index nx, bool measure = false);
+  ~Fft2d();
+  Fft2d(const Fft2d&) = delete;
+  Fft2d& operator=(const Fft2d&) = delete;
+  Fft2d(Fft2d&&) noexcept;
+  Fft2d& operator=(Fft2d&&) noexcept;
+
+  [[nodiscard]] Eigen::Index rows() const;
+  [[nodiscard]] Eigen::Index cols() const;
+
+  /// Forward transform of `in` (rows() × cols()) into `out` (rows() × (cols()/2+1); resized).
+  void forward(const Eigen::Ref<const RealGrid>& in, ComplexGrid& out);
+  /// Backward transform of a half-spectrum into `out` (rows() × cols(); resized); unnormalised.
+  void inverse(const ComplexGrid& in, RealGrid& out);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Frequency [cycles per unit of spacing] of FFT bin k of an n-point transform with spacing d:
+/// k/(n·d) for k ≤ (n−1)/2, else (k−n)/(n·d) (as numpy.fft.fftfreq). Half-spectrum columns
+/// of an r2c transform are bins 0..n/2 and use k/(n·d) directly.
+double fftFrequency(Eigen::Index k, Eigen::Index n, double d);
+
+}  // namespace smoothsim::metrology
