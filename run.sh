@@ -47,6 +47,52 @@ build() {
   log "build finished in $((SECONDS - start)) s"
 }
 
+# The main job. Until `smoothsim experiment run all` (issue 8) exists, this runs every stage of the
+# pipeline that does exist, each into its own folder of out/, and says what it ran and skipped.
+run_experiments() {
+  local bin="$BUILD_DIR/bin/smoothsim" ran=() skipped=()
+  mkdir -p out
+  has() { "$bin" "$@" --help >/dev/null 2>&1; }
+  if has experiment run; then
+    "$bin" experiment run all --out out/experiments
+    ran+=("experiment run all -> out/experiments")
+  else
+    skipped+=("Experiments I-III end to end (smoothsim experiment run; issue 8 not built yet)")
+    if has experiment calibration; then
+      "$bin" experiment calibration --out out/calibration
+      ran+=("calibration comparison (paper Fig 4-6, Table 4) -> out/calibration")
+    else
+      skipped+=("calibration comparison (smoothsim experiment calibration)")
+    fi
+    if has toolpath; then
+      for e in I II III; do
+        "$bin" toolpath --experiment "$e" --out "out/toolpath_$e"
+        ran+=("toolpath of Experiment $e (paper Fig 7-9) -> out/toolpath_$e")
+      done
+    else
+      skipped+=("toolpath execution and compensation (smoothsim toolpath)")
+    fi
+    if has simulate && [ -f experiments/configs/simulate_example.toml ]; then
+      "$bin" simulate --config experiments/configs/simulate_example.toml --out out/simulate
+      ran+=("removal simulation of experiments/configs/simulate_example.toml -> out/simulate")
+    else
+      skipped+=("removal simulation (smoothsim simulate)")
+    fi
+    if has measure && [ -f tests/data/sample_metropro.dat ]; then
+      "$bin" measure tests/data/sample_metropro.dat --out out/measure_sample
+      ran+=("metrology of the MetroPro sample -> out/measure_sample")
+    else
+      skipped+=("metrology (smoothsim measure)")
+    fi
+  fi
+  log "ran:"
+  for r in "${ran[@]}"; do log "  - $r"; done
+  if [ ${#skipped[@]} -gt 0 ]; then
+    log "not run (not built yet):"
+    for s in "${skipped[@]}"; do log "  - $s"; done
+  fi
+}
+
 case "${1:-}" in
   test)
     build
@@ -55,7 +101,7 @@ case "${1:-}" in
     ;;
   experiments)
     build
-    exec "$BUILD_DIR/bin/smoothsim" experiment run all --out out
+    run_experiments
     ;;
   *)
     echo "usage: ./run.sh test | ./run.sh experiments" >&2
