@@ -52,7 +52,11 @@ build() {
 run_experiments() {
   local bin="$BUILD_DIR/bin/smoothsim" ran=() skipped=()
   mkdir -p out
-  has() { "$bin" "$@" --help >/dev/null 2>&1; }
+  # has CMD [SUB]: the subcommand is listed in its parent's --help (CLI11 prints "  name  text").
+  has() {
+    local parent=("${@:1:$#-1}") name="${!#}"
+    "$bin" "${parent[@]}" --help 2>/dev/null | grep -Eq "^[[:space:]]+${name}([[:space:]]|$)"
+  }
   if has experiment run; then
     "$bin" experiment run all --out out/experiments
     ran+=("experiment run all -> out/experiments")
