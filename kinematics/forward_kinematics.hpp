@@ -21,8 +21,14 @@ ForwardKinematics forwardKinematics(const RobotModel& model, const JointVector& 
 /// world_T_tool only (the common case).
 Pose toolPose(const RobotModel& model, const JointVector& q);
 
+/// world_T_tool · 0, the tool-point position [m] only (cheaper: matrix–vector products).
+Eigen::Vector3d toolPosition(const RobotModel& model, const JointVector& q);
+
 /// base_T_i for i = 0..6 (frame 0 = base = identity, frame 6 = flange), for Jacobians and
 /// gravity torques.
 std::array<Pose, kNumJoints + 1> jointFrames(const RobotModel& model, const JointVector& q);
+
+/// world_T_i = world_T_base · base_T_i for i = 0..6 (frame 0 = world_T_base).
+std::array<Pose, kNumJoints + 1> worldJointFrames(const RobotModel& model, const JointVector& q);
 
 }  // namespace smoothsim::kinematics

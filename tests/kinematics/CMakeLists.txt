@@ -1,0 +1,3 @@
+smoothsim_test(NAME kinematics_test
+  SOURCES forward_kinematics_test.cpp
+  DEPS smoothsim::kinematics)
