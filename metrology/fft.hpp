@@ -36,6 +36,42 @@ class Fft2d {
   /// Backward transform of a half-spectrum into `out` (rows() × cols(); resized); unnormalised.
   void inverse(const ComplexGrid& in, RealGrid& out);
 
+  /// Zero-copy use of the plan's own aligned buffers: write realBuffer(), executeForward(), then
+  /// read/modify spectrumBuffer() (rows() × (cols()/2+1)), executeInverse() (it destroys the
+  /// spectrum, as FFTW's c2r does), read realBuffer(). Maps stay valid for the object's lifetime.
+  Eigen::Map<RealGrid> realBuffer();
+  Eigen::Map<ComplexGrid> spectrumBuffer();
+  void executeForward();
+  void executeInverse();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Batched 1-D forward real FFTs along the rows of a rows × cols grid (one FFTW "many" plan).
+/// out(r, k) = Σ_c in(r, c) e^{−2πi kc/cols}, k = 0..cols/2. Unnormalised. Same threading rules
+/// as Fft2d.
+class RowFft {
+ public:
+  /// Plans `rows` transforms of length `cols` (both ≥ 1); `measure` as for Fft2d.
+  RowFft(Eigen::Index rows, Eigen::Index cols, bool measure = false);
+  ~RowFft();
+  RowFft(const RowFft&) = delete;
+  RowFft& operator=(const RowFft&) = delete;
+  RowFft(RowFft&&) noexcept;
+  RowFft& operator=(RowFft&&) noexcept;
+
+  [[nodiscard]] Eigen::Index rows() const;
+  [[nodiscard]] Eigen::Index cols() const;
+
+  /// Transforms every row of `in` (rows() × cols()) into `out` (rows() × (cols()/2+1); resized).
+  void forward(const Eigen::Ref<const RealGrid>& in, ComplexGrid& out);
+  /// Zero-copy use as for Fft2d: write realBuffer(), executeForward(), read spectrumBuffer().
+  Eigen::Map<RealGrid> realBuffer();
+  Eigen::Map<ComplexGrid> spectrumBuffer();
+  void executeForward();
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;

@@ -1,0 +1,78 @@
+#pragma once
+// Brick-wall FFT band-pass ("FFT fixed" 1–10 mm in the paper, DESIGN.md §4.5).
+//
+// What happens, in order:
+//  1. Fill: invalid pixels are set to a fill value: 0 (kZero; appropriate after piston removal,
+//     when the mean of the valid pixels is ~0) or the mean of the valid pixels (kValidMean).
+//     The filter does not detrend; remove piston/tilt first (detrend.hpp).
+//  2. Padding (optional): the filled grid is placed in the top-left corner of a larger grid of
+//     pad_factor·nx × pad_factor·ny pixels filled with the same fill value. Without padding the
+//     transform is periodic over the map (a step between opposite edges leaks into the band).
+//  3. 2-D real FFT; every bin with radial spatial frequency f = √(fx² + fy²) inside
+//     [1/λ_high, 1/λ_low] is kept unchanged, every other bin (including DC) is set to zero.
+//     Edges are inclusive with a relative tolerance of 1e-9, so an exact 1 mm or 10 mm bin is kept.
+//  4. Inverse FFT, crop back to ny × nx, restore the input mask: output heights at invalid pixels
+//     are 0 and output.valid = input.valid.
+// A sine whose wavelength is an FFT bin of the (padded) grid is therefore kept exactly or removed
+// to rounding error (~1e-12 relative).
+
+#include "metrology/fft.hpp"
+#include "metrology/surface.hpp"
+
+#include <Eigen/Core>
+
+#include <string>
+
+namespace smoothsim::metrology {
+
+struct BandpassOptions {
+  enum class Fill {
+    kZero,        ///< invalid pixels (and padding) = 0
+    kValidMean,   ///< invalid pixels (and padding) = mean of valid pixels
+  };
+  double low_wavelength_m = 1e-3;    ///< shortest wavelength kept [m], > 0 (paper: 1 mm)
+  double high_wavelength_m = 10e-3;  ///< longest wavelength kept [m], > low (paper: 10 mm);
+                                     ///< +infinity keeps everything longer (a low-pass, no DC)
+  Fill fill = Fill::kZero;           ///< value put at invalid pixels before the FFT
+  int pad_factor = 1;                ///< grid enlargement per axis, 1 (none) … 8
+
+  /// True if 0 < low < high (high may be +inf), pad_factor in [1, 8]; else the reason in *error.
+  bool IsValid(std::string* error) const;
+  /// e.g. "brick-wall FFT band-pass 1–10 mm (radial frequency, inclusive), invalid pixels = 0,
+  /// no padding, mask restored".
+  [[nodiscard]] std::string describe() const;
+};
+
+/// A band-pass planned for one grid size and spacing; reuse it for many surfaces of that size
+/// (the FFT plans and work buffers are allocated once; apply() does not allocate once `out` has
+/// the right size). Not thread-safe: one filter per thread.
+class BandpassFilter {
+ public:
+  /// Plans for ny rows × nx columns with spacing dx_m, dy_m [m]. `measure_plan` uses FFTW_MEASURE
+  /// (worth it for repeated use). Throws std::invalid_argument on bad options or sizes.
+  BandpassFilter(Eigen::Index ny, Eigen::Index nx, double dx_m, double dy_m,
+                 const BandpassOptions& options, bool measure_plan = false);
+
+  /// Filters `in` into `out` (out may not alias in). Throws std::invalid_argument if `in` does not
+  /// have the planned shape and spacing (relative 1e-9).
+  void apply(const Surface& in, Surface& out);
+
+  [[nodiscard]] const BandpassOptions& options() const { return options_; }
+  /// Number of half-spectrum bins kept (diagnostic).
+  [[nodiscard]] Eigen::Index keptBins() const { return kept_bins_; }
+
+ private:
+  BandpassOptions options_;
+  Eigen::Index ny_, nx_, pny_, pnx_;
+  double dx_m_, dy_m_;
+  Fft2d fft_;
+  Eigen::Array<bool, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> keep_;  ///< half-spectrum
+  Eigen::Index kept_bins_ = 0;
+  RealGrid work_;
+  ComplexGrid spectrum_;
+};
+
+/// One-shot band-pass (plans with FFTW_ESTIMATE); see the file comment for the exact steps.
+Surface bandpass(const Surface& surface, const BandpassOptions& options);
+
+}  // namespace smoothsim::metrology
