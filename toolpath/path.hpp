@@ -17,6 +17,10 @@ struct DwellPoint {
   double dwell_s = 0.0;  ///< time the tool spends around this point [s] (step / feed)
   int line = 0;          ///< raster line index within its pass (0-based)
   int pass = 0;          ///< pass index (0-based)
+  /// True when the contact point lies inside the part's clear aperture (r ≤ Φ/2). False for the
+  /// overrun: the tool really runs there (keep those points for timing and for the pad that still
+  /// overlaps the edge), but statistics over "the part" and maps filter them out.
+  bool in_aperture = true;
 };
 
 /// A raster smoothing path: dwell points in execution order plus the process values that made it.
@@ -36,6 +40,9 @@ struct PathError {
   double across_m = 0.0;          ///< in-plane error across the line [m]
   double tilt_along_rad = 0.0;    ///< tool-axis tilt about t_across (tips the pad along the line)
   double tilt_across_rad = 0.0;   ///< tool-axis tilt about t_along (tips the pad across the line)
+  // Tilt signs (toolpath/execution.hpp): right-hand rotation, about t_across resp. t_along, that
+  // takes the target tool axis (−n) to the actual tool axis. Rotation about the tool axis itself
+  // (spin) is not a tilt and is not reported.
 };
 
 }  // namespace smoothsim::toolpath

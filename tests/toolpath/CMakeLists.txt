@@ -1,0 +1,3 @@
+smoothsim_test(NAME toolpath_test
+  SOURCES asphere_test.cpp raster_test.cpp
+  DEPS smoothsim::toolpath)
