@@ -1,0 +1,12 @@
+# smoothsim::metrology_io — surface file formats (MetroPro .dat, Zygo .datx, Gwyddion .gsf,
+# CSV/xyz, our HDF5 schema), PNG false-colour maps (OpenCV) and PNG plots (PLplot).
+# HDF5, OpenCV and PLplot are private to this target (DESIGN.md §2).
+pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
+
+smoothsim_module(NAME metrology_io
+  SOURCES binary_reader.cpp metropro.cpp datx.cpp gsf.cpp surface_h5.cpp xyz.cpp read_surface.cpp
+          map_png.cpp plot.cpp psd_csv.cpp
+  PUBLIC_DEPS smoothsim::metrology
+  PRIVATE_DEPS PkgConfig::HDF5 ${OpenCV_LIBS} PkgConfig::PLPLOT fmt::fmt)

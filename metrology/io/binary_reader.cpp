@@ -1,0 +1,88 @@
+#include "metrology/io/binary_reader.hpp"
+
+#include <bit>
+#include <cstring>
+#include <fstream>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+namespace smoothsim::metrology::io::detail {
+
+void fail(const std::filesystem::path& path, std::string_view what) {
+  throw std::runtime_error(fmt::format("{}: {}", path.string(), what));
+}
+
+std::vector<std::uint8_t> readFileBytes(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    fail(path, "cannot open: no such regular file");
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail(path, "cannot open for reading");
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  if (size < 0) fail(path, "cannot determine the file size");
+  in.seekg(0, std::ios::beg);
+  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(size));
+  if (size > 0 && !in.read(reinterpret_cast<char*>(bytes.data()), size)) {
+    fail(path, "read error");
+  }
+  return bytes;
+}
+
+void ByteView::require(std::size_t offset, std::size_t count, std::string_view field) const {
+  if (offset > bytes_.size() || count > bytes_.size() - offset) {
+    fail(path_, fmt::format("truncated file: {} needs bytes [{}, {}) but the file has {} bytes",
+                            field, offset, offset + count, bytes_.size()));
+  }
+}
+
+namespace {
+template <typename T>
+T loadBigEndian(const std::uint8_t* p) {
+  using U = std::conditional_t<sizeof(T) == 2, std::uint16_t, std::uint32_t>;
+  U v = 0;
+  for (std::size_t i = 0; i < sizeof(T); ++i) v = static_cast<U>((v << 8) | p[i]);
+  return std::bit_cast<T>(v);
+}
+template <typename T>
+T loadLittleEndian(const std::uint8_t* p) {
+  using U = std::conditional_t<sizeof(T) == 2, std::uint16_t, std::uint32_t>;
+  U v = 0;
+  for (std::size_t i = sizeof(T); i-- > 0;) v = static_cast<U>((v << 8) | p[i]);
+  return std::bit_cast<T>(v);
+}
+}  // namespace
+
+std::uint16_t ByteView::u16be(std::size_t offset, std::string_view field) const {
+  require(offset, 2, field);
+  return loadBigEndian<std::uint16_t>(bytes_.data() + offset);
+}
+std::int16_t ByteView::i16be(std::size_t offset, std::string_view field) const {
+  require(offset, 2, field);
+  return loadBigEndian<std::int16_t>(bytes_.data() + offset);
+}
+std::uint32_t ByteView::u32be(std::size_t offset, std::string_view field) const {
+  require(offset, 4, field);
+  return loadBigEndian<std::uint32_t>(bytes_.data() + offset);
+}
+std::int32_t ByteView::i32be(std::size_t offset, std::string_view field) const {
+  require(offset, 4, field);
+  return loadBigEndian<std::int32_t>(bytes_.data() + offset);
+}
+float ByteView::f32be(std::size_t offset, std::string_view field) const {
+  require(offset, 4, field);
+  return loadBigEndian<float>(bytes_.data() + offset);
+}
+float ByteView::f32le(std::size_t offset, std::string_view field) const {
+  require(offset, 4, field);
+  return loadLittleEndian<float>(bytes_.data() + offset);
+}
+std::string ByteView::text(std::size_t offset, std::size_t count, std::string_view field) const {
+  require(offset, count, field);
+  const char* p = reinterpret_cast<const char*>(bytes_.data() + offset);
+  return std::string(p, strnlen(p, count));
+}
+
+}  // namespace smoothsim::metrology::io::detail

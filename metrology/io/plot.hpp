@@ -1,0 +1,69 @@
+#pragma once
+// Small reusable PNG plotting API over PLplot (pngcairo device): line/point plots with optional
+// log axes and error bars (PSD curves, convergence curves), and grouped bar charts with error bars
+// (metric comparisons). White background, black axes and labels, a fixed colour cycle, a legend
+// when series have labels. Used by `smoothsim measure` and by the calibration/experiment reports.
+//
+// Text is UTF-8 (cairo renders "nm²·mm", "µm", "Δ"). PLplot keeps global state: these functions
+// are not thread-safe (call them from one thread); each call opens and closes its own stream.
+// Errors: invalid input throws std::invalid_argument naming the series/field; an unwritable output
+// path throws std::runtime_error naming the path (checked before PLplot is started).
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace smoothsim::metrology::io {
+
+enum class SeriesStyle { kLine, kPoints, kLinePoints };
+
+/// One curve. On a log axis, points with a non-positive coordinate are skipped (e.g. f = 0 of a
+/// PSD); a series needs at least one plottable point.
+struct Series {
+  std::string label;             ///< legend entry ("" = not in the legend)
+  std::vector<double> x;         ///< abscissae, finite
+  std::vector<double> y;         ///< ordinates, finite, same size as x
+  std::vector<double> y_error;   ///< optional symmetric error bars (±), empty or same size as y
+  SeriesStyle style = SeriesStyle::kLine;
+};
+
+struct LinePlot {
+  std::string title;
+  std::string x_label;
+  std::string y_label;
+  bool log_x = false;  ///< logarithmic x axis (decades labelled 10^k)
+  bool log_y = false;  ///< logarithmic y axis
+  std::vector<Series> series;
+  /// Axis ranges in data units; nullopt = the data's extent (with 5 % margin on linear axes).
+  std::optional<std::pair<double, double>> x_range;
+  std::optional<std::pair<double, double>> y_range;
+  int width_px = 960;   ///< PNG width [px], 200..4000
+  int height_px = 640;  ///< PNG height [px], 150..4000
+};
+
+/// One bar per category per series (grouped side by side), with optional ± error bars.
+struct BarSeries {
+  std::string label;            ///< legend entry
+  std::vector<double> values;   ///< one per category, finite (> 0 on a log axis)
+  std::vector<double> errors;   ///< empty or one per category, ≥ 0
+};
+
+struct BarChart {
+  std::string title;
+  std::string x_label;
+  std::string y_label;
+  std::vector<std::string> categories;  ///< labels under the bar groups
+  std::vector<BarSeries> series;
+  bool log_y = false;
+  int width_px = 960;
+  int height_px = 640;
+};
+
+/// Writes the plot to `png_path` (parent directory must exist).
+void writeLinePlotPng(const LinePlot& plot, const std::filesystem::path& png_path);
+/// Writes the bar chart to `png_path` (parent directory must exist).
+void writeBarChartPng(const BarChart& chart, const std::filesystem::path& png_path);
+
+}  // namespace smoothsim::metrology::io

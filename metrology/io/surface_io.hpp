@@ -1,0 +1,127 @@
+#pragma once
+// Surface file formats (DESIGN.md §4.5): read MetroPro .dat, Zygo .datx, Gwyddion .gsf, CSV/xyz
+// and our own HDF5 schema; write .gsf and our HDF5. Everything is converted to a Surface at the
+// file boundary: heights in m, an explicit validity mask (NaN / "no data" codes never leave this
+// module), dx/dy in m.
+//
+// Row order: row iy of the Surface is row iy of the file (the first stored row is row 0, the top
+// of the interferometer image, as Gwyddion shows it). Files that carry no origin (.dat, .datx)
+// get a grid centred on the origin (x0 = −(nx−1)/2·dx, like makeCenteredSurface).
+//
+// Errors: a missing, truncated, malformed or unsupported file throws ONE std::runtime_error line
+// "<path>: <what is wrong>"; a reader never crashes or reads past the end of its buffer.
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+#include "metrology/surface.hpp"
+
+namespace smoothsim::metrology::io {
+
+/// Length units accepted for text input (CSV/xyz).
+enum class LengthUnit { kMeter, kMillimeter, kMicrometer, kNanometer };
+
+/// Metres per unit (1, 1e-3, 1e-6, 1e-9).
+[[nodiscard]] double metersPer(LengthUnit unit);
+/// Parses "m", "mm", "um" (or "µm") and "nm". Throws std::invalid_argument naming `where`.
+[[nodiscard]] LengthUnit parseLengthUnit(std::string_view text, std::string_view where);
+
+// --- MetroPro .dat (Zygo binary; header formats 1, 2, 3) --------------------------------------
+
+/// The header fields of a MetroPro file that define the phase map.
+struct MetroProHeader {
+  int header_format = 0;             ///< 1, 2 or 3
+  std::size_t header_size = 0;       ///< bytes: 834 (formats 1, 2) or 4096 (format 3)
+  int intensity_width = 0;           ///< ac_width [px]
+  int intensity_height = 0;          ///< ac_height [px]
+  int intensity_buckets = 0;         ///< ac_n_buckets (intensity frames stored)
+  int phase_width = 0;               ///< cn_width [px] = nx
+  int phase_height = 0;              ///< cn_height [px] = ny
+  double intf_scale_factor = 0.0;    ///< S (0.5 for a reflection test)
+  double wavelength_m = 0.0;         ///< W [m]
+  double obliquity_factor = 0.0;     ///< O
+  double lateral_resolution_m = 0.0; ///< pixel pitch [m] (0 = not calibrated)
+  int phase_res = 0;                 ///< 0 → R = 4096, 1 → R = 32768, 2 → R = 131072
+  int sign = 0;                      ///< 1 = heights inverted
+};
+
+/// Reads and checks the header only (magic, format, header size, sizes vs file length).
+[[nodiscard]] MetroProHeader readMetroProHeader(const std::filesystem::path& path);
+
+/// Reads the phase map: height = raw·W·S·O/R [m] (MetroPro Reference Guide; R from phase_res),
+/// negated when the header's sign flag is set; raw ≥ 2147483640 is invalid. The intensity frames
+/// are skipped. dx = dy = lateral resolution. Big-endian throughout.
+[[nodiscard]] Surface readMetroProDat(const std::filesystem::path& path);
+
+// --- Zygo .datx (HDF5) --------------------------------------------------------------------------
+
+/// Reads the surface of a Zygo .datx file. The dataset path comes from the /MetaData table
+/// (rows Source, Link, Destination: Root →Measurement→ {id} →Surface→ {id} →Path→ "/…"), falling
+/// back to the first dataset under /Data/Surface. Pixels equal to the "No Data" attribute or not
+/// finite are invalid. Heights are converted from the "Unit" attribute (else the Z Converter's
+/// BaseUnit): Meters, MilliMeters, MicroMeters, NanoMeters, Angstroms; Fringes/Waves via the
+/// Wavelength × Interferometric Scale Factor × Obliquity Factor attributes. dx/dy come from the
+/// X/Y Converter Parameters[1] (m per pixel), else the "Lateral Resolution" attribute [m].
+[[nodiscard]] Surface readZygoDatx(const std::filesystem::path& path);
+
+// --- Gwyddion Simple Field .gsf -----------------------------------------------------------------
+
+/// Reads a GSF file ("Gwyddion Simple Field 1.0" header, NUL padding to a multiple of 4, XRes ×
+/// YRes little-endian float32, row-major). XReal/YReal give dx = XReal/XRes; XOffset is the left
+/// edge, so x0 = XOffset + dx/2. NaN pixels become invalid (height 0). ZUnits must be "m" (or
+/// absent); XYUnits "m" (or absent).
+[[nodiscard]] Surface readGsf(const std::filesystem::path& path);
+
+/// Writes `surface` as GSF; invalid pixels are written as NaN. Heights are rounded to float32:
+/// the round trip is exact for float32-representable heights.
+void writeGsf(const Surface& surface, const std::filesystem::path& path,
+              std::string_view title = "smoothsim surface");
+
+// --- CSV / xyz ----------------------------------------------------------------------------------
+
+/// Units of the x, y and z columns of a CSV/xyz file.
+struct XyzOptions {
+  LengthUnit lateral_unit = LengthUnit::kMeter;  ///< unit of the x and y columns
+  LengthUnit height_unit = LengthUnit::kMeter;   ///< unit of the z column
+};
+
+/// Reads "x y z" points (separated by commas, semicolons, tabs or blanks; '#' comments and one
+/// leading header line allowed) that lie on a regular grid. Grid points missing from the file, or
+/// whose z is "nan"/"No Data", are invalid. Rows are sorted by increasing y, columns by x;
+/// x0/y0 are the smallest coordinates.
+[[nodiscard]] Surface readXyz(const std::filesystem::path& path, const XyzOptions& options = {});
+
+// --- our HDF5 schema ----------------------------------------------------------------------------
+
+/// Where a surface came from; stored as string attributes of the /provenance group.
+struct Provenance {
+  std::string source;        ///< input file or generator
+  std::string git_revision;  ///< smoothsim revision that wrote the file (passed by the caller)
+  std::string date;          ///< ISO 8601 UTC time of writing (passed by the caller)
+};
+
+/// Writes /height_m (float64, ny × nx, row-major), /valid (uint8, 1 = valid), root attributes
+/// dx_m, dy_m, x0_m, y0_m (float64) and units = "m", and /provenance {source, git_revision, date}.
+/// Heights at invalid pixels are written as stored (0 by the Surface invariant).
+void writeSurfaceH5(const Surface& surface, const std::filesystem::path& path,
+                    const Provenance& provenance);
+
+/// Reads the schema of writeSurfaceH5 bit-exactly; fills `provenance` if given.
+[[nodiscard]] Surface readSurfaceH5(const std::filesystem::path& path,
+                                    Provenance* provenance = nullptr);
+
+// --- dispatch by extension ----------------------------------------------------------------------
+
+enum class SurfaceFormat { kMetroProDat, kZygoDatx, kGsf, kXyz, kSurfaceH5 };
+
+/// .dat, .datx, .gsf, .csv/.xyz/.txt, .h5/.hdf5 (case-insensitive). Throws std::invalid_argument.
+[[nodiscard]] SurfaceFormat formatFromExtension(const std::filesystem::path& path);
+/// A short name of the format ("MetroPro .dat", ...).
+[[nodiscard]] std::string formatName(SurfaceFormat format);
+
+/// Reads any of the formats above, chosen by the extension.
+[[nodiscard]] Surface readSurface(const std::filesystem::path& path,
+                                  const XyzOptions& xyz_options = {});
+
+}  // namespace smoothsim::metrology::io
