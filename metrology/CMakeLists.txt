@@ -1,7 +1,8 @@
 # smoothsim::metrology — Surface, detrend, FFT band-pass, statistics, PSDs (pure core).
 # FFTW is private to this module (fft.cpp). File formats live in metrology/io (separate target).
 smoothsim_module(NAME metrology
-  SOURCES fft.cpp
+  SOURCES fft.cpp aperture.cpp zernike.cpp detrend.cpp bandpass.cpp statistics.cpp profile.cpp
+          psd.cpp evaluate.cpp
   PUBLIC_DEPS Eigen3::Eigen
   PRIVATE_DEPS PkgConfig::FFTW3)
 

@@ -22,6 +22,8 @@
 #include <Eigen/Core>
 
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace smoothsim::metrology {
 
@@ -66,10 +68,9 @@ class BandpassFilter {
   Eigen::Index ny_, nx_, pny_, pnx_;
   double dx_m_, dy_m_;
   Fft2d fft_;
-  Eigen::Array<bool, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> keep_;  ///< half-spectrum
+  /// Per half-spectrum row ky, the kept columns [first, last) (the annulus is convex in kx ≥ 0).
+  std::vector<std::pair<Eigen::Index, Eigen::Index>> kept_columns_;
   Eigen::Index kept_bins_ = 0;
-  RealGrid work_;
-  ComplexGrid spectrum_;
 };
 
 /// One-shot band-pass (plans with FFTW_ESTIMATE); see the file comment for the exact steps.

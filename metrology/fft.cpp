@@ -93,6 +93,79 @@ void Fft2d::inverse(const ComplexGrid& in, RealGrid& out) {
   out = Eigen::Map<const RealGrid>(impl_->real, impl_->ny, impl_->nx);
 }
 
+Eigen::Map<RealGrid> Fft2d::realBuffer() {
+  return Eigen::Map<RealGrid>(impl_->real, impl_->ny, impl_->nx);
+}
+Eigen::Map<ComplexGrid> Fft2d::spectrumBuffer() {
+  return Eigen::Map<ComplexGrid>(reinterpret_cast<std::complex<double>*>(impl_->spectrum),
+                                 impl_->ny, impl_->nx / 2 + 1);
+}
+void Fft2d::executeForward() { fftw_execute(impl_->forward_plan); }
+void Fft2d::executeInverse() { fftw_execute(impl_->inverse_plan); }
+
+struct RowFft::Impl {
+  Eigen::Index rows = 0;
+  Eigen::Index cols = 0;
+  double* real = nullptr;
+  fftw_complex* spectrum = nullptr;
+  fftw_plan plan = nullptr;
+
+  ~Impl() {
+    std::lock_guard<std::mutex> lock(plannerMutex());
+    if (plan) fftw_destroy_plan(plan);
+    fftw_free(real);
+    fftw_free(spectrum);
+  }
+};
+
+RowFft::RowFft(Eigen::Index rows, Eigen::Index cols, bool measure)
+    : impl_(std::make_unique<Impl>()) {
+  if (rows < 1 || cols < 1) {
+    throw std::invalid_argument("RowFft: size must be at least 1 x 1, got " +
+                                std::to_string(rows) + " x " + std::to_string(cols));
+  }
+  impl_->rows = rows;
+  impl_->cols = cols;
+  const Eigen::Index half = cols / 2 + 1;
+  impl_->real = fftw_alloc_real(static_cast<std::size_t>(rows * cols));
+  impl_->spectrum = fftw_alloc_complex(static_cast<std::size_t>(rows * half));
+  if (!impl_->real || !impl_->spectrum) throw std::bad_alloc();
+  const int n = static_cast<int>(cols);
+  std::lock_guard<std::mutex> lock(plannerMutex());
+  impl_->plan = fftw_plan_many_dft_r2c(1, &n, static_cast<int>(rows), impl_->real, nullptr, 1,
+                                       static_cast<int>(cols), impl_->spectrum, nullptr, 1,
+                                       static_cast<int>(half),
+                                       measure ? FFTW_MEASURE : FFTW_ESTIMATE);
+  if (!impl_->plan) throw std::runtime_error("RowFft: FFTW could not plan a transform of this size");
+}
+
+RowFft::~RowFft() = default;
+RowFft::RowFft(RowFft&&) noexcept = default;
+RowFft& RowFft::operator=(RowFft&&) noexcept = default;
+
+Eigen::Index RowFft::rows() const { return impl_->rows; }
+Eigen::Index RowFft::cols() const { return impl_->cols; }
+
+void RowFft::forward(const Eigen::Ref<const RealGrid>& in, ComplexGrid& out) {
+  if (in.rows() != impl_->rows || in.cols() != impl_->cols) {
+    throw std::invalid_argument("RowFft::forward: expected " + std::to_string(impl_->rows) +
+                                " x " + std::to_string(impl_->cols) + ", got " +
+                                std::to_string(in.rows()) + " x " + std::to_string(in.cols()));
+  }
+  realBuffer() = in;
+  executeForward();
+  out = spectrumBuffer();
+}
+
+Eigen::Map<RealGrid> RowFft::realBuffer() {
+  return Eigen::Map<RealGrid>(impl_->real, impl_->rows, impl_->cols);
+}
+Eigen::Map<ComplexGrid> RowFft::spectrumBuffer() {
+  return Eigen::Map<ComplexGrid>(reinterpret_cast<std::complex<double>*>(impl_->spectrum),
+                                 impl_->rows, impl_->cols / 2 + 1);
+}
+void RowFft::executeForward() { fftw_execute(impl_->plan); }
+
 double fftFrequency(Eigen::Index k, Eigen::Index n, double d) {
   assert(n > 0 && d > 0);
   const Eigen::Index kk = (k <= (n - 1) / 2) ? k : k - n;

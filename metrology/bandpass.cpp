@@ -1,0 +1,157 @@
+#include "metrology/bandpass.hpp"
+
+#include <cassert>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+namespace smoothsim::metrology {
+namespace {
+
+constexpr double kEdgeTolerance = 1e-9;
+
+bool sameSpacing(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(a, b); }
+
+// Validates before the members that depend on the options (the FFT plan) are built.
+const BandpassOptions& checked(const BandpassOptions& options, Eigen::Index ny, Eigen::Index nx,
+                               double dx_m, double dy_m) {
+  std::string error;
+  if (!options.IsValid(&error)) throw std::invalid_argument("BandpassFilter: " + error);
+  if (ny < 1 || nx < 1) {
+    throw std::invalid_argument("BandpassFilter: grid must be at least 1 x 1, got " +
+                                std::to_string(ny) + " x " + std::to_string(nx));
+  }
+  if (!(dx_m > 0.0) || !(dy_m > 0.0) || !std::isfinite(dx_m) || !std::isfinite(dy_m)) {
+    throw std::invalid_argument("BandpassFilter: spacing must be finite and > 0 m, got dx " +
+                                std::to_string(dx_m) + ", dy " + std::to_string(dy_m));
+  }
+  return options;
+}
+
+std::string formatLength(double m) {
+  std::ostringstream out;
+  out << m * 1e3 << " mm";
+  return out.str();
+}
+
+}  // namespace
+
+bool BandpassOptions::IsValid(std::string* error) const {
+  std::ostringstream msg;
+  if (!std::isfinite(low_wavelength_m) || low_wavelength_m <= 0.0) {
+    msg << "band-pass low_wavelength_m = " << low_wavelength_m << ", expected finite > 0";
+  } else if (std::isnan(high_wavelength_m) || high_wavelength_m <= low_wavelength_m) {
+    msg << "band-pass high_wavelength_m = " << high_wavelength_m
+        << ", expected > low_wavelength_m = " << low_wavelength_m << " (or +inf)";
+  } else if (pad_factor < 1 || pad_factor > 8) {
+    msg << "band-pass pad_factor = " << pad_factor << ", expected 1..8";
+  } else {
+    return true;
+  }
+  if (error) *error = msg.str();
+  return false;
+}
+
+std::string BandpassOptions::describe() const {
+  std::ostringstream out;
+  out << "brick-wall FFT band-pass " << formatLength(low_wavelength_m) << " to "
+      << (std::isinf(high_wavelength_m) ? std::string("inf") : formatLength(high_wavelength_m))
+      << " (radial spatial frequency, edges inclusive, DC removed); invalid pixels = "
+      << (fill == Fill::kZero ? "0" : "mean of valid pixels") << " before the FFT; "
+      << (pad_factor == 1 ? std::string("no padding")
+                          : "padded x" + std::to_string(pad_factor) + " per axis")
+      << "; mask restored after (invalid pixels 0)";
+  return out.str();
+}
+
+BandpassFilter::BandpassFilter(Eigen::Index ny, Eigen::Index nx, double dx_m, double dy_m,
+                               const BandpassOptions& options, bool measure_plan)
+    : options_(checked(options, ny, nx, dx_m, dy_m)),
+      ny_(ny),
+      nx_(nx),
+      pny_(ny * options.pad_factor),
+      pnx_(nx * options.pad_factor),
+      dx_m_(dx_m),
+      dy_m_(dy_m),
+      fft_(pny_, pnx_, measure_plan) {
+  const double f_lo = std::isinf(options.high_wavelength_m) ? 0.0 : 1.0 / options.high_wavelength_m;
+  const double f_hi = 1.0 / options.low_wavelength_m;
+  const double f2_lo = f_lo * f_lo * (1.0 - kEdgeTolerance);
+  const double f2_hi = f_hi * f_hi * (1.0 + kEdgeTolerance);
+  const Eigen::Index half = pnx_ / 2 + 1;
+  kept_columns_.assign(static_cast<std::size_t>(pny_), {0, 0});
+  for (Eigen::Index ky = 0; ky < pny_; ++ky) {
+    const double fy = fftFrequency(ky, pny_, dy_m);
+    Eigen::Index first = -1;
+    Eigen::Index last = -1;
+    for (Eigen::Index kx = 0; kx < half; ++kx) {
+      const double fx = static_cast<double>(kx) / (static_cast<double>(pnx_) * dx_m);
+      const double f2 = fx * fx + fy * fy;
+      const bool keep = f2 > 0.0 && f2 >= f2_lo && f2 <= f2_hi;
+      if (keep) {
+        if (first < 0) first = kx;
+        assert(last < 0 || last == kx);  // contiguous: fx grows with kx
+        last = kx + 1;
+      }
+    }
+    if (first >= 0) {
+      kept_columns_[static_cast<std::size_t>(ky)] = {first, last};
+      kept_bins_ += last - first;
+    }
+  }
+}
+
+void BandpassFilter::apply(const Surface& in, Surface& out) {
+  if (in.ny() != ny_ || in.nx() != nx_ || !sameSpacing(in.dx_m, dx_m_) ||
+      !sameSpacing(in.dy_m, dy_m_)) {
+    std::ostringstream msg;
+    msg << "BandpassFilter::apply: planned for " << ny_ << " x " << nx_ << " px at dx " << dx_m_
+        << " m, dy " << dy_m_ << " m; got " << in.ny() << " x " << in.nx() << " px at dx "
+        << in.dx_m << " m, dy " << in.dy_m << " m";
+    throw std::invalid_argument(msg.str());
+  }
+  if (in.valid.rows() != ny_ || in.valid.cols() != nx_) {
+    throw std::invalid_argument("BandpassFilter::apply: mask shape differs from the heights");
+  }
+  assert(&in != &out);
+
+  double fill = 0.0;
+  if (options_.fill == BandpassOptions::Fill::kValidMean) {
+    const Eigen::Index n = in.valid.count();
+    fill = n > 0 ? in.valid.select(in.height_m, 0.0).sum() / static_cast<double>(n) : 0.0;
+  }
+  auto real = fft_.realBuffer();
+  if (options_.pad_factor > 1) real.setConstant(fill);
+  real.topLeftCorner(ny_, nx_) = in.valid.select(in.height_m, fill);
+  fft_.executeForward();
+
+  auto spectrum = fft_.spectrumBuffer();
+  const double scale = 1.0 / (static_cast<double>(pny_) * static_cast<double>(pnx_));
+  const Eigen::Index half = spectrum.cols();
+  for (Eigen::Index ky = 0; ky < pny_; ++ky) {
+    const auto [first, last] = kept_columns_[static_cast<std::size_t>(ky)];
+    auto row = spectrum.row(ky);
+    row.head(first).setZero();
+    row.segment(first, last - first) *= scale;
+    row.tail(half - last).setZero();
+  }
+  fft_.executeInverse();
+
+  out.dx_m = in.dx_m;
+  out.dy_m = in.dy_m;
+  out.x0_m = in.x0_m;
+  out.y0_m = in.y0_m;
+  out.valid = in.valid;
+  out.height_m.resize(ny_, nx_);
+  out.height_m = in.valid.select(real.topLeftCorner(ny_, nx_), 0.0);
+}
+
+Surface bandpass(const Surface& surface, const BandpassOptions& options) {
+  BandpassFilter filter(surface.ny(), surface.nx(), surface.dx_m, surface.dy_m, options);
+  Surface out;
+  filter.apply(surface, out);
+  return out;
+}
+
+}  // namespace smoothsim::metrology

@@ -1,0 +1,275 @@
+#include "metrology/psd.hpp"
+
+#include "metrology/fft.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <vector>
+
+namespace smoothsim::metrology {
+namespace {
+
+constexpr double kEdgeTolerance = 1e-9;
+
+Eigen::VectorXd windowValues(Window window, Eigen::Index n) {
+  Eigen::VectorXd w(n);
+  const double nd = static_cast<double>(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double id = static_cast<double>(i);
+    switch (window) {
+      case Window::kNone:
+        w(i) = 1.0;
+        break;
+      case Window::kHann:
+        w(i) = 0.5 - 0.5 * std::cos(2.0 * std::numbers::pi * id / nd);
+        break;
+      case Window::kWelch: {
+        const double u = (id - 0.5 * nd) / (0.5 * nd);
+        w(i) = 1.0 - u * u;
+        break;
+      }
+    }
+  }
+  return w;
+}
+
+double validMean(const Surface& surface, const char* where) {
+  const Eigen::Index n = surface.valid.count();
+  if (n == 0) throw std::invalid_argument(std::string(where) + ": the surface has no valid pixel");
+  return surface.valid.select(surface.height_m, 0.0).sum() / static_cast<double>(n);
+}
+
+// Accumulates Σ_lines |Z_k|² and Σ_lines Σ_valid w² for the rows of `lines` (the mean-removed,
+// zero-filled data as a grid whose rows are the lines) with validity `valid` (same layout).
+// Writes into a RowFft's own buffer: no copy of the spectrum.
+template <typename Data, typename Valid>
+void accumulateLines(const Data& lines, const Valid& valid, const Eigen::VectorXd& w,
+                     Eigen::VectorXd& power, double& weight, Eigen::Index& n_lines) {
+  const Eigen::Index rows = lines.rows();
+  const Eigen::Index n = lines.cols();
+  RowFft fft(rows, n);
+  auto real = fft.realBuffer();
+  for (Eigen::Index r = 0; r < rows; ++r) {
+    double line_weight = 0.0;
+    for (Eigen::Index c = 0; c < n; ++c) {
+      const bool ok = valid(r, c);
+      real(r, c) = ok ? lines(r, c) * w(c) : 0.0;
+      line_weight += ok ? w(c) * w(c) : 0.0;
+    }
+    if (line_weight > 0.0) ++n_lines;
+    weight += line_weight;
+  }
+  fft.executeForward();
+  power += fft.spectrumBuffer().abs2().colwise().sum().transpose().matrix();
+}
+
+std::string lowerCase(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+}  // namespace
+
+const char* windowName(Window window) {
+  switch (window) {
+    case Window::kNone:
+      return "none";
+    case Window::kHann:
+      return "hann";
+    case Window::kWelch:
+      return "welch";
+  }
+  return "?";
+}
+
+Window windowFromName(const std::string& name) {
+  const std::string n = lowerCase(name);
+  for (Window w : {Window::kNone, Window::kHann, Window::kWelch}) {
+    if (n == windowName(w)) return w;
+  }
+  throw std::invalid_argument("unknown PSD window '" + name + "', expected none, hann or welch");
+}
+
+const char* directionName(PsdDirection direction) {
+  switch (direction) {
+    case PsdDirection::kRows:
+      return "rows";
+    case PsdDirection::kColumns:
+      return "columns";
+    case PsdDirection::kBoth:
+      return "rows and columns";
+  }
+  return "?";
+}
+
+std::string PsdOptions::describe(bool two_dimensional) const {
+  std::string out;
+  if (two_dimensional) {
+    out = "2-D two-sided PSD [m^2 m^2] vs (fx, fy) [cycles/m], separable window ";
+  } else {
+    out = "1-D one-sided PSD [m^2 m] vs f [cycles/m], averaged over ";
+    out += directionName(direction);
+    out += ", window ";
+  }
+  out += windowName(window);
+  out += " normalised by the sum of w^2 over valid samples, ";
+  out += remove_mean ? "mean of valid pixels removed, " : "mean kept, ";
+  out += "invalid pixels 0 after mean removal; ";
+  out += two_dimensional ? "sum P2 dfx dfy = mean square" : "sum S1 df = mean square";
+  if (remove_mean) out += " = variance";
+  if (window != Window::kNone) out += " (window-weighted)";
+  return out;
+}
+
+Psd1d psd1d(const Surface& surface, const PsdOptions& options) {
+  const Eigen::Index nx = surface.nx();
+  const Eigen::Index ny = surface.ny();
+  const double mean = validMean(surface, "psd1d");
+  const double offset = options.remove_mean ? mean : 0.0;
+  const bool rows = options.direction != PsdDirection::kColumns;
+  const bool cols = options.direction != PsdDirection::kRows;
+  if (options.direction == PsdDirection::kBoth &&
+      (nx != ny || std::abs(surface.dx_m - surface.dy_m) > 1e-9 * surface.dx_m)) {
+    throw std::invalid_argument("psd1d: rows and columns can be pooled only on a square grid with "
+                                "dx = dy; got " + std::to_string(ny) + " x " + std::to_string(nx));
+  }
+  const Eigen::Index n = rows ? nx : ny;
+  const double spacing = rows ? surface.dx_m : surface.dy_m;
+  if (n < 2) {
+    throw std::invalid_argument("psd1d: need at least 2 samples per line, got " +
+                                std::to_string(n));
+  }
+  const Eigen::VectorXd w = windowValues(options.window, n);
+  const Eigen::Index half = n / 2 + 1;
+  Eigen::VectorXd power = Eigen::VectorXd::Zero(half);
+  double weight = 0.0;
+  Eigen::Index n_lines = 0;
+  const auto centred = surface.height_m - offset;
+  if (rows) accumulateLines(centred, surface.valid, w, power, weight, n_lines);
+  if (cols) {
+    accumulateLines(centred.transpose(), surface.valid.transpose(), w, power, weight, n_lines);
+  }
+  Psd1d psd;
+  psd.options = options;
+  psd.n_lines = n_lines;
+  psd.df_cpm = 1.0 / (static_cast<double>(n) * spacing);
+  psd.frequency_cpm = Eigen::VectorXd::LinSpaced(half, 0.0, static_cast<double>(half - 1)) * psd.df_cpm;
+  // One-sided: double every bin that has a distinct negative-frequency twin.
+  psd.psd_m2m = power * (2.0 * spacing / weight);
+  psd.psd_m2m(0) *= 0.5;
+  if (n % 2 == 0) psd.psd_m2m(half - 1) *= 0.5;
+  return psd;
+}
+
+Psd2d psd2d(const Surface& surface, const PsdOptions& options) {
+  const Eigen::Index nx = surface.nx();
+  const Eigen::Index ny = surface.ny();
+  const double mean = validMean(surface, "psd2d");
+  const double offset = options.remove_mean ? mean : 0.0;
+  const Eigen::VectorXd wx = windowValues(options.window, nx);
+  const Eigen::VectorXd wy = windowValues(options.window, ny);
+  Fft2d fft(ny, nx);
+  auto real = fft.realBuffer();
+  double weight = 0.0;
+  for (Eigen::Index iy = 0; iy < ny; ++iy) {
+    for (Eigen::Index ix = 0; ix < nx; ++ix) {
+      const double w = wx(ix) * wy(iy);
+      const bool ok = surface.valid(iy, ix);
+      real(iy, ix) = ok ? (surface.height_m(iy, ix) - offset) * w : 0.0;
+      weight += ok ? w * w : 0.0;
+    }
+  }
+  fft.executeForward();
+  const auto spectrum = fft.spectrumBuffer();
+  Psd2d psd;
+  psd.options = options;
+  psd.dfx_cpm = 1.0 / (static_cast<double>(nx) * surface.dx_m);
+  psd.dfy_cpm = 1.0 / (static_cast<double>(ny) * surface.dy_m);
+  psd.fx_cpm = (Eigen::VectorXd::LinSpaced(nx, 0.0, static_cast<double>(nx - 1)).array() -
+                static_cast<double>(nx / 2)) * psd.dfx_cpm;
+  psd.fy_cpm = (Eigen::VectorXd::LinSpaced(ny, 0.0, static_cast<double>(ny - 1)).array() -
+                static_cast<double>(ny / 2)) * psd.dfy_cpm;
+  psd.psd_m2m2.resize(ny, nx);
+  const double scale = surface.dx_m * surface.dy_m / weight;
+  const Eigen::Index half = nx / 2 + 1;
+  for (Eigen::Index ky = 0; ky < ny; ++ky) {
+    const Eigen::Index sy = (ky + ny / 2) % ny;  // fftshift: bin ky → row of its frequency
+    for (Eigen::Index kx = 0; kx < nx; ++kx) {
+      // Bins kx > nx/2 are the Hermitian twins of (−ky, nx − kx) in the half-spectrum.
+      const double p = kx < half ? std::norm(spectrum(ky, kx))
+                                 : std::norm(spectrum((ny - ky) % ny, nx - kx));
+      psd.psd_m2m2(sy, (kx + nx / 2) % nx) = p * scale;
+    }
+  }
+  return psd;
+}
+
+RadialPsd radialAverage(const Psd2d& psd) {
+  RadialPsd out;
+  out.df_cpm = std::max(psd.dfx_cpm, psd.dfy_cpm);
+  const Eigen::Index ny = psd.psd_m2m2.rows();
+  const Eigen::Index nx = psd.psd_m2m2.cols();
+  const double f_max = std::hypot(psd.fx_cpm.cwiseAbs().maxCoeff(), psd.fy_cpm.cwiseAbs().maxCoeff());
+  const auto n_bins = static_cast<std::size_t>(std::floor(f_max / out.df_cpm + 0.5)) + 1;
+  std::vector<double> sum(n_bins, 0.0);
+  std::vector<int> count(n_bins, 0);
+  for (Eigen::Index iy = 0; iy < ny; ++iy) {
+    for (Eigen::Index ix = 0; ix < nx; ++ix) {
+      const double f = std::hypot(psd.fx_cpm(ix), psd.fy_cpm(iy));
+      const auto b = static_cast<std::size_t>(std::floor(f / out.df_cpm + 0.5));
+      sum[b] += psd.psd_m2m2(iy, ix);
+      ++count[b];
+    }
+  }
+  const auto filled = static_cast<Eigen::Index>(
+      std::count_if(count.begin(), count.end(), [](int c) { return c > 0; }));
+  out.frequency_cpm.resize(filled);
+  out.psd_m2m2.resize(filled);
+  out.count.resize(filled);
+  Eigen::Index k = 0;
+  for (std::size_t b = 0; b < n_bins; ++b) {
+    if (count[b] == 0) continue;
+    out.frequency_cpm(k) = static_cast<double>(b) * out.df_cpm;
+    out.psd_m2m2(k) = sum[b] / count[b];
+    out.count(k) = count[b];
+    ++k;
+  }
+  return out;
+}
+
+double bandLimitedRms(const Psd1d& psd, double f_lo_cpm, double f_hi_cpm) {
+  if (std::isnan(f_lo_cpm) || std::isnan(f_hi_cpm) || f_lo_cpm < 0.0 || f_hi_cpm < f_lo_cpm) {
+    throw std::invalid_argument("bandLimitedRms: need 0 <= f_lo <= f_hi [cycles/m], got " +
+                                std::to_string(f_lo_cpm) + ", " + std::to_string(f_hi_cpm));
+  }
+  double ms = 0.0;
+  for (Eigen::Index k = 0; k < psd.frequency_cpm.size(); ++k) {
+    const double f = psd.frequency_cpm(k);
+    if (f >= f_lo_cpm * (1.0 - kEdgeTolerance) && f <= f_hi_cpm * (1.0 + kEdgeTolerance)) {
+      ms += psd.psd_m2m(k);
+    }
+  }
+  return std::sqrt(ms * psd.df_cpm);
+}
+
+double bandLimitedRms(const Psd2d& psd, double f_lo_cpm, double f_hi_cpm) {
+  if (std::isnan(f_lo_cpm) || std::isnan(f_hi_cpm) || f_lo_cpm < 0.0 || f_hi_cpm < f_lo_cpm) {
+    throw std::invalid_argument("bandLimitedRms: need 0 <= f_lo <= f_hi [cycles/m], got " +
+                                std::to_string(f_lo_cpm) + ", " + std::to_string(f_hi_cpm));
+  }
+  const double lo2 = f_lo_cpm * f_lo_cpm * (1.0 - kEdgeTolerance);
+  const double hi2 = f_hi_cpm * f_hi_cpm * (1.0 + kEdgeTolerance);
+  double ms = 0.0;
+  for (Eigen::Index iy = 0; iy < psd.psd_m2m2.rows(); ++iy) {
+    for (Eigen::Index ix = 0; ix < psd.psd_m2m2.cols(); ++ix) {
+      const double f2 = psd.fx_cpm(ix) * psd.fx_cpm(ix) + psd.fy_cpm(iy) * psd.fy_cpm(iy);
+      if (f2 >= lo2 && f2 <= hi2) ms += psd.psd_m2m2(iy, ix);
+    }
+  }
+  return std::sqrt(ms * psd.dfx_cpm * psd.dfy_cpm);
+}
+
+}  // namespace smoothsim::metrology

@@ -1,0 +1,140 @@
+// FFT band-pass (bandpass.hpp): keeps exactly the bins in [1, 10] mm, restores the mask.
+#include "metrology/aperture.hpp"
+#include "metrology/bandpass.hpp"
+#include "metrology/statistics.hpp"
+#include "metrology/surface.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <vector>
+
+using namespace smoothsim::metrology;
+
+namespace {
+
+struct Wave {
+  int kx;
+  int ky;
+  double amplitude_m;
+  double phase_rad;
+};
+
+// 200 × 200 px at 0.25 mm: a 50 mm period, so bin (kx, ky) has wavelength 50 mm / |k|;
+// |k| = 5 is exactly 10 mm and |k| = 50 exactly 1 mm (both edges, kept).
+constexpr Eigen::Index kN = 200;
+constexpr double kDx = 0.25e-3;
+
+Grid waves(const std::vector<Wave>& list) {
+  Grid z = Grid::Zero(kN, kN);
+  for (Eigen::Index iy = 0; iy < kN; ++iy) {
+    for (Eigen::Index ix = 0; ix < kN; ++ix) {
+      for (const Wave& w : list) {
+        z(iy, ix) += w.amplitude_m * std::cos(2.0 * std::numbers::pi *
+                                                  static_cast<double>(w.kx * ix + w.ky * iy) /
+                                                  static_cast<double>(kN) +
+                                              w.phase_rad);
+      }
+    }
+  }
+  return z;
+}
+
+}  // namespace
+
+TEST_CASE("bandpass keeps exactly the sines inside [1, 10] mm and removes the others", "[bandpass]") {
+  const std::vector<Wave> inside = {
+      {5, 0, 30e-9, 0.3},    // 10 mm (edge)
+      {0, 6, 20e-9, 1.1},    // 8.33 mm
+      {12, 16, 15e-9, 2.0},  // |k| = 20: 2.5 mm, diagonal
+      {50, 0, 5e-9, 0.7},    // 1 mm (edge)
+      {30, -40, 7e-9, 0.2},  // |k| = 50: 1 mm, diagonal
+  };
+  const std::vector<Wave> outside = {
+      {4, 0, 80e-9, 0.0},    // 12.5 mm
+      {3, 3, 60e-9, 0.5},    // |k| = 4.24: 11.8 mm
+      {0, 51, 10e-9, 0.9},   // 0.98 mm
+      {70, 20, 9e-9, 1.5},   // 0.69 mm
+      {1, 0, 200e-9, 0.1},   // 50 mm
+  };
+  Surface s = makeCenteredSurface(kN, kN, kDx, kDx);
+  const Grid keep = waves(inside);
+  s.height_m = keep + waves(outside) + 40e-9;  // and a piston, which the filter also removes
+  BandpassOptions o;  // paper default: 1–10 mm
+  const Surface out = bandpass(s, o);
+  const double err = (out.height_m - keep).abs().maxCoeff();
+  CHECK(err < 1e-12 * keep.abs().maxCoeff());
+  // Removed part alone goes to rounding level.
+  s.height_m = waves(outside);
+  CHECK(bandpass(s, o).height_m.abs().maxCoeff() < 1e-12 * 200e-9);
+  CHECK(o.describe().find("1 mm to 10 mm") != std::string::npos);
+}
+
+TEST_CASE("bandpass is a projection: filtering twice equals once; reuse is bit-identical",
+          "[bandpass]") {
+  Surface s = makeCenteredSurface(96, 80, 0.2e-3, 0.3e-3);
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> normal(0.0, 5e-9);
+  for (Eigen::Index i = 0; i < s.height_m.size(); ++i) s.height_m.data()[i] = normal(rng);
+  BandpassFilter filter(s.ny(), s.nx(), s.dx_m, s.dy_m, BandpassOptions{});
+  Surface once;
+  Surface twice;
+  Surface again;
+  filter.apply(s, once);
+  filter.apply(once, twice);
+  filter.apply(s, again);
+  CHECK((twice.height_m - once.height_m).abs().maxCoeff() < 1e-12 * once.height_m.abs().maxCoeff());
+  CHECK((again.height_m == once.height_m).all());
+  CHECK(filter.keptBins() > 0);
+  // Random noise loses power outside the band.
+  CHECK(statistics(once).rms_m < statistics(s).rms_m);
+}
+
+TEST_CASE("bandpass restores the mask; fill and padding options", "[bandpass]") {
+  Surface s = makeCenteredSurface(kN, kN, kDx, kDx);
+  s.height_m = waves({{20, 0, 10e-9, 0.0}, {2, 1, 50e-9, 0.4}});
+  s.valid = circularMask(s, {0.0, 0.0}, 40e-3);
+  s.height_m = s.valid.select(s.height_m, 123.0);  // garbage at invalid pixels must not matter
+  for (auto fill : {BandpassOptions::Fill::kZero, BandpassOptions::Fill::kValidMean}) {
+    for (int pad : {1, 2}) {
+      BandpassOptions o;
+      o.fill = fill;
+      o.pad_factor = pad;
+      const Surface out = bandpass(s, o);
+      CHECK((out.valid == s.valid).all());
+      CHECK((out.valid || out.height_m == 0.0).all());
+      CHECK(out.dx_m == s.dx_m);
+      CHECK(out.x0_m == s.x0_m);
+      // The in-band 2.5 mm sine (amplitude 10 nm) survives well inside the aperture; the
+      // 22 mm component does not (edge effects of the disk aside).
+      const Mask inner = circularMask(s, {0.0, 0.0}, 20e-3);
+      const Statistics st = statistics(out, inner);
+      CHECK(st.rms_m == Approx(10e-9 / std::sqrt(2.0)).epsilon(0.15));
+    }
+  }
+}
+
+TEST_CASE("bandpass options are validated", "[bandpass]") {
+  std::string why;
+  BandpassOptions o;
+  CHECK(o.IsValid(&why));
+  o.high_wavelength_m = 0.5e-3;
+  CHECK_FALSE(o.IsValid(&why));
+  CHECK(why.find("high_wavelength_m") != std::string::npos);
+  o = BandpassOptions{};
+  o.pad_factor = 0;
+  CHECK_FALSE(o.IsValid(&why));
+  Surface s = makeCenteredSurface(16, 16, 1e-3, 1e-3);
+  CHECK_THROWS_AS(bandpass(s, o), std::invalid_argument);
+  BandpassFilter f(16, 16, 1e-3, 1e-3, BandpassOptions{});
+  Surface wrong = makeCenteredSurface(16, 16, 2e-3, 1e-3);
+  Surface out;
+  CHECK_THROWS_WITH(f.apply(wrong, out), Catch::Contains("planned for 16 x 16"));
+  o = BandpassOptions{};
+  o.high_wavelength_m = INFINITY;  // low-pass above 1 mm, DC still removed
+  CHECK(o.IsValid(&why));
+  s.height_m.setConstant(3e-9);
+  CHECK(bandpass(s, o).height_m.abs().maxCoeff() < 1e-20);
+}
