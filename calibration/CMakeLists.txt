@@ -1,0 +1,12 @@
+# smoothsim::calibration — simulated tracker data, the identification problem, six identifiers,
+# the paper's comparison protocol (pure core; file formats live in calibration/io).
+smoothsim_module(NAME calibration
+  SOURCES scenario.cpp problem.cpp metrics.cpp identifier.cpp gradient_identifiers.cpp
+          search_identifiers.cpp protocol.cpp
+  PUBLIC_DEPS smoothsim::kinematics Eigen3::Eigen
+  PRIVATE_DEPS fmt::fmt)
+
+# calibration/io (CSV data sets, model files) is its own target, owned by its engineer.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/io/CMakeLists.txt)
+  add_subdirectory(io)
+endif()

@@ -1,0 +1,49 @@
+#pragma once
+// Solving a TrackerProblem: Levenberg–Marquardt with Nielsen's damping rule on the column-scaled
+// problem (the ILM of identifier.hpp, paper M1), inside an iteratively reweighted least-squares
+// loop for the Huber loss. Returns the identifier Summary type of identifier.hpp.
+//
+// Why a separate LM: the six identifiers of identifier.hpp take a CalibrationProblem, which does
+// not (yet) carry several reflectors, compliance terms or weights; until TrackerProblem is folded
+// into it this is the gradient solver of the extended problem. CalibrationProblem-compatible data
+// (one reflector, geometric terms, no Huber) can use any of the six through calibration::solve.
+
+#include "calibration/identifier.hpp"
+#include "calibration/tracker_problem.hpp"
+
+#include <Eigen/Core>
+
+#include <string>
+#include <vector>
+
+namespace smoothsim::calibration {
+
+struct TrackerSolveOptions {
+  IlmOptions lm;                   ///< inner LM (max_iterations, tolerances; see identifier.hpp)
+  double huber_threshold_m = 0.0;  ///< Huber k [m]; 0 = plain least squares; ≥ 0 (typical:
+                                   ///< 2–3× the expected residual RMS, Huber 1964: 1.345σ)
+  int max_irls_iterations = 20;    ///< reweighting rounds, ≥ 1
+  double irls_weight_tolerance = 1e-4;  ///< stop when no weight changes by more than this, > 0
+  bool IsValid(std::string* error) const;
+};
+
+/// A down-weighted training measurement (weight < 1 at the end).
+struct Outlier {
+  int index = 0;          ///< into problem.train()
+  double error_m = 0.0;   ///< ‖prediction − measurement‖ at the solution [m]
+  double weight = 1.0;    ///< final Huber weight
+};
+
+struct TrackerSolveSummary {
+  Summary summary;                    ///< the last inner LM run (records, termination, time)
+  int irls_iterations = 0;            ///< 1 without Huber
+  double time_s = 0.0;                ///< total wall time
+  std::vector<Outlier> outliers;      ///< sorted by decreasing error
+};
+
+/// Minimises Σ w_i‖e_i‖² (w = Huber weights, recomputed from the errors after each inner solve)
+/// from the start x (usually 0). Sets the problem's weights (they stay set on return).
+TrackerSolveSummary solveTracker(const TrackerSolveOptions& options, TrackerProblem& problem,
+                                 Eigen::VectorXd* x);
+
+}  // namespace smoothsim::calibration
