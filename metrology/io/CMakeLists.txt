@@ -1,7 +1,7 @@
 # smoothsim::metrology_io — surface file formats (MetroPro .dat, Zygo .datx, Gwyddion .gsf,
 # CSV/xyz, our HDF5 schema), PNG false-colour maps (OpenCV) and PNG plots (PLplot).
 # HDF5, OpenCV and PLplot are private to this target (DESIGN.md §2).
-pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5)
+pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET GLOBAL hdf5)  # GLOBAL: the io tests use it too
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
 

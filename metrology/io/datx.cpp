@@ -35,6 +35,7 @@ std::optional<std::vector<std::string>> readStringMember(hid_t file_type, std::s
   const std::size_t size = variable ? sizeof(char*) : H5Tget_size(member_type.get());
   H5Handle string_type(H5Tcopy(H5T_C_S1), H5Tclose);
   H5Tset_size(string_type.get(), variable ? H5T_VARIABLE : size);
+  H5Tset_cset(string_type.get(), H5Tget_cset(member_type.get()));
   H5Handle mem(H5Tcreate(H5T_COMPOUND, size), H5Tclose);
   H5Tinsert(mem.get(), member, 0, string_type.get());
   std::vector<char> buffer(size * count, '\0');

@@ -100,11 +100,8 @@ std::pair<double, double> worldRange(Range r, bool log_axis,
   if (log_axis) {
     r.lo = std::log10(r.lo);
     r.hi = std::log10(r.hi);
-    if (r.hi - r.lo < 1e-9) {
-      r.lo -= 0.5;
-      r.hi += 0.5;
-    }
-    return {r.lo, r.hi};
+    const double margin = r.hi - r.lo < 1e-9 ? 0.5 : 0.03 * (r.hi - r.lo);
+    return {r.lo - margin, r.hi + margin};
   }
   if (r.hi - r.lo <= 1e-300 + 1e-12 * std::max(std::abs(r.lo), std::abs(r.hi))) {
     const double pad = r.lo == 0.0 ? 1.0 : 0.1 * std::abs(r.lo);
@@ -114,14 +111,21 @@ std::pair<double, double> worldRange(Range r, bool log_axis,
   return {r.lo - margin, r.hi + margin};
 }
 
+/// Grid (light grey) then box, ticks and labels (black). `x_options`/`y_options` are PLplot plbox
+/// options ("bcnst" = box, numbers, ticks; add "l" for log); the grid follows the major ticks.
 void drawAxes(const std::string& x_options, const std::string& y_options, const std::string& title,
               const std::string& x_label, const std::string& y_label) {
+  const auto grid = [](const std::string& options) {
+    return options.find('t') == std::string::npos
+               ? std::string()
+               : std::string("g") + (options.find('l') != std::string::npos ? "l" : "");
+  };
   plcol0(kGrid);
   plwidth(0.5);
-  plbox((x_options + "g").c_str(), 0.0, 0, (y_options + "g").c_str(), 0.0, 0);
+  plbox(grid(x_options).c_str(), 0.0, 0, grid(y_options).c_str(), 0.0, 0);
   plcol0(kForeground);
   plwidth(1.0);
-  plbox(("bcnst" + x_options).c_str(), 0.0, 0, ("bcnstv" + y_options).c_str(), 0.0, 0);
+  plbox(x_options.c_str(), 0.0, 0, (y_options + "v").c_str(), 0.0, 0);
   pllab(x_label.c_str(), y_label.c_str(), title.c_str());
 }
 
@@ -212,7 +216,8 @@ void writeLinePlotPng(const LinePlot& plot, const std::filesystem::path& png_pat
   const PngStream stream(png_path, plot.width_px, plot.height_px);
   plvpor(0.11, 0.96, 0.12, 0.91);
   plwind(x0, x1, y0, y1);
-  drawAxes(plot.log_x ? "l" : "", plot.log_y ? "l" : "", plot.title, plot.x_label, plot.y_label);
+  drawAxes(plot.log_x ? "bcnstl" : "bcnst", plot.log_y ? "bcnstl" : "bcnst", plot.title,
+           plot.x_label, plot.y_label);
 
   std::vector<std::string> labels;
   std::vector<PLINT> opts, colours;
@@ -278,7 +283,7 @@ void writeBarChartPng(const BarChart& chart, const std::filesystem::path& png_pa
   const PngStream stream(png_path, chart.width_px, chart.height_px);
   plvpor(0.11, 0.96, 0.15, 0.91);
   plwind(x0, x1, y0, y1);
-  drawAxes("", chart.log_y ? "l" : "", chart.title, "", chart.y_label);
+  drawAxes("bc", chart.log_y ? "bcnstl" : "bcnst", chart.title, "", chart.y_label);
   plcol0(kForeground);
   for (std::size_t c = 0; c < n_cat; ++c) {
     const double pos = (static_cast<double>(c + 1) - x0) / (x1 - x0);

@@ -47,6 +47,7 @@ std::optional<std::string> readString(hid_t attr) {
     std::vector<char*> values(static_cast<std::size_t>(n), nullptr);
     H5Handle mem(H5Tcopy(H5T_C_S1), H5Tclose);
     H5Tset_size(mem.get(), H5T_VARIABLE);
+    H5Tset_cset(mem.get(), H5Tget_cset(type.get()));  // HDF5 does not convert between csets
     if (H5Aread(attr, mem.get(), values.data()) < 0) return std::nullopt;
     std::string result = values[0] != nullptr ? values[0] : "";
     H5Dvlen_reclaim(mem.get(), space.get(), H5P_DEFAULT, values.data());
@@ -56,6 +57,7 @@ std::optional<std::string> readString(hid_t attr) {
   std::vector<char> buffer(size * static_cast<std::size_t>(n) + 1, '\0');
   H5Handle mem(H5Tcopy(H5T_C_S1), H5Tclose);
   H5Tset_size(mem.get(), size);
+  H5Tset_cset(mem.get(), H5Tget_cset(type.get()));
   if (H5Aread(attr, mem.get(), buffer.data()) < 0) return std::nullopt;
   return std::string(buffer.data(), strnlen(buffer.data(), size));
 }
