@@ -1,0 +1,136 @@
+#pragma once
+// One entry point for both removal engines (DESIGN.md §4.4):
+//   result = simulate(options, initial_surface, path, errors, callback)
+// Engine B (sliced FFT convolution, the default) and engine A (exact, point by point on the
+// evolving surface) take the same inputs and return the same outputs.
+
+#include <Eigen/Core>
+
+#include <functional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "metrology/surface.hpp"
+#include "removal/process.hpp"
+#include "removal/tool.hpp"
+#include "toolpath/path.hpp"
+
+namespace smoothsim::removal {
+
+enum class EngineType {
+  kFft,    ///< engine B: slices of the path on a held surface, removal as FFT convolutions
+  kExact,  ///< engine A: every dwell point on the current surface, pressure solved on the pad
+};
+
+/// Numerical settings of the engines.
+struct EngineOptions {
+  EngineType type = EngineType::kFft;
+  /// Engine B: raster lines per slice (the surface is held fixed within a slice), [1, 10000].
+  /// 4 lines of an 8 mm pitch hold the surface while ~1/5 of a pad's coverage is removed.
+  int lines_per_slice = 4;
+  /// Engine B: at most this many dwell points per slice, [0, 1e9]; 0 = no limit.
+  int max_points_per_slice = 0;
+  /// Keep a snapshot of the surface every this many passes, [0, 1000]; 0 = final surface only.
+  int snapshot_every_passes = 1;
+  /// Feed directions are rounded to this angle [deg], (0, 90], to share kernels (engine B keeps
+  /// one set of kernel spectra per rounded direction; engine A uses the same rounding).
+  double feed_direction_quantum_deg = 1.0;
+  /// Plan FFTs with FFTW_MEASURE (slower planning, faster execution).
+  bool fft_measure = true;
+
+  bool IsValid(std::string* error) const;
+};
+
+/// Everything simulate() needs besides the surface and the path.
+struct SimulationOptions {
+  Tool tool;
+  Process process;  ///< preston_m2_per_N is used; the raster fields only by the raster builder
+  EngineOptions engine;
+  bool IsValid(std::string* error) const;
+};
+
+/// Per-pass record (Summary).
+struct PassRecord {
+  int pass = 0;                   ///< pass index from the path (0-based)
+  double process_time_s = 0.0;    ///< cumulative Σ dwell up to the end of this pass [s]
+  double surface_rms_m = 0.0;     ///< rms about the mean of the surface over valid pixels [m]
+  double surface_pv_m = 0.0;      ///< PV of the surface over valid pixels [m]
+  double removal_mean_m = 0.0;    ///< mean cumulative removal over valid pixels [m]
+  double removal_rms_m = 0.0;     ///< rms about the mean of the cumulative removal [m]
+  double removed_volume_m3 = 0.0; ///< cumulative removed volume [m³]
+};
+
+/// Contact statistics over all dwell points of the run.
+struct PressureStats {
+  double mean_pressure_Pa = 0.0;        ///< dwell-time-weighted mean of F/A_contact over contacts
+  double min_nominal_pressure_Pa = 0.0; ///< smallest F/A_contact of a point in contact
+  double max_nominal_pressure_Pa = 0.0; ///< largest F/A_contact (pads overhanging the edge)
+  double min_force_N = 0.0;             ///< smallest head force over the dwell points
+  double max_force_N = 0.0;             ///< largest head force
+  long contact_points = 0;              ///< points whose pad touched valid material
+  long lift_off_points = 0;             ///< points with F = 0 (e_n ≥ δ0)
+  long partial_contact_points = 0;      ///< points where p ≥ 0 clamped and re-balanced
+  long off_part_points = 0;             ///< points whose pad missed the part entirely
+};
+
+enum class Termination {
+  kCompleted,         ///< all dwell points done
+  kUserRequestedStop, ///< the callback returned false
+};
+
+struct SimulationSummary {
+  Termination termination = Termination::kCompleted;
+  std::string message;
+  EngineType engine = EngineType::kFft;
+  std::vector<PassRecord> passes;
+  long dwell_points = 0;      ///< dwell points evaluated
+  long slices = 0;            ///< engine B slices (engine A: surface updates)
+  long fft_executions = 0;    ///< FFTs executed (forward + inverse)
+  long exact_points = 0;      ///< points solved by the exact footprint routine
+  long kernels = 0;           ///< distinct kernels (feed directions) built
+  double time_s = 0.0;        ///< wall time of simulate() [s]
+  [[nodiscard]] std::string BriefReport() const;
+};
+
+struct SurfaceSnapshot {
+  int pass = 0;  ///< after this pass (0-based)
+  metrology::Surface surface;
+};
+
+struct SimulationResult {
+  metrology::Surface final_surface;        ///< initial − removal, same grid and mask
+  std::vector<SurfaceSnapshot> snapshots;  ///< every snapshot_every_passes passes
+  metrology::Grid removal_m;               ///< cumulative removal depth [m] (0 outside valid)
+  metrology::Grid dwell_s_per_m2;          ///< dwell-time density of the pad centres [s/m²]
+  PressureStats pressure;
+  SimulationSummary summary;
+};
+
+/// Called after every pass with its record and the current surface; return false to stop.
+using PassCallback = std::function<bool(const PassRecord&, const metrology::Surface&)>;
+
+/// Simulates the smoothing run.
+///
+/// Model (DESIGN.md §4.4), per dwell point i with dwell dt_i and pad centre c_i = its position
+/// (x, y) + along·t + across·(n×t) (the lateral errors move the footprint):
+///   F_i = headForce(tool, e_n,i);  A_c = Σ χ·valid·dA (contact area; < πR² over the edge);
+///   h_u = T ⊛ h (the part of the surface the plate does not follow, T(f) of Tool);
+///   q(r) = F_i/A_c + k_w·(h_u(r) − ⟨h_u⟩_pad) + g_i·(r − r̄_pad),
+///   g_i = k_w·(θ_along·t − θ_across·(n×t)) unless gimballed (tilt lever arm about the contact
+///   centroid r̄_pad), p = max(0, q + c) with c chosen so that Σ χ p dA = F_i (c = 0 in full
+///   contact); removal dz(r) = k_p·p(r)·K_i(r)·dt_i (Preston), K = χ·v_rel (PadKernel).
+/// The pad centre is splatted bilinearly to the 4 nearest pixels (both engines).
+/// Heights are in the projected x–y frame of the grid; the head compression δ0 (mm) is not
+/// changed by the nm-scale surface.
+///
+/// `errors` is empty (no path errors) or has one entry per path point. Throws
+/// std::invalid_argument on invalid options, an empty/invalid surface, a size mismatch or a
+/// negative dwell (naming the value).
+SimulationResult simulate(const SimulationOptions& options,
+                          const metrology::Surface& initial_surface,
+                          const toolpath::Path& path,
+                          std::span<const toolpath::PathError> errors = {},
+                          const PassCallback& callback = {});
+
+}  // namespace smoothsim::removal

@@ -1,0 +1,451 @@
+// Physics tests of the removal module (DESIGN.md §4.4): Preston removal under uniform dwell,
+// ripple decay at the Winkler/bridging closed-form rate, path ripple of a Gaussian TIF, the head
+// under normal errors, tilt, mass balance, engine A vs engine B, options.
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "removal/engine_exact.hpp"
+#include "removal/engine_fft.hpp"
+#include "removal/initial_surface.hpp"
+#include "removal/pad_kernel.hpp"
+#include "removal/planar_raster.hpp"
+#include "removal/simulate.hpp"
+#include "removal_test_util.hpp"
+
+using namespace smoothsim;
+using namespace smoothsim::removal;
+using removal::test::boxStats;
+using removal::test::flatSquare;
+using removal::test::sineAmplitude;
+
+namespace {
+
+SimulationOptions smallToolOptions() {
+  SimulationOptions o;
+  o.tool.pad_diameter_m = 20e-3;
+  o.tool.head = HeadType::kPneumatic;
+  o.tool.pneumatic_force_N = 5000.0 * o.tool.padArea();  // 5 kPa
+  return o;
+}
+
+/// Dwell at every pixel of |x|, |y| ≤ half_m (pitch = step = dx): a uniform dwell density.
+toolpath::Path everyPixelRaster(double half_m, double dx_m, double feed_m_per_s, int passes) {
+  PlanarRasterSpec r;
+  r.half_width_m = half_m;
+  r.pitch_m = dx_m;
+  r.step_m = dx_m;
+  r.feed_m_per_s = feed_m_per_s;
+  r.passes = passes;
+  return planarRaster(r);
+}
+
+}  // namespace
+
+TEST_CASE("uniform dwell over a flat area removes k_p·p·v̄·t uniformly", "[removal][preston]") {
+  SimulationOptions o = smallToolOptions();
+  // A plate that follows everything longer than λ_c ≈ 2 mm: the bowl the removal itself digs
+  // (tens of mm wide) must not feed back into the pressure here.
+  o.tool.plate_bending_stiffness_Nm = 2e-4;
+  const double dx = 0.25e-3, feed = 5e-3;
+  const metrology::Surface part = flatSquare(25e-3, dx);
+  const toolpath::Path path = everyPixelRaster(15e-3, dx, feed, 1);
+  const SimulationResult r = simulate(o, part, path);
+
+  const double p = o.tool.pneumatic_force_N / o.tool.padArea();
+  const double v = spinMeanSpeed(o.tool);
+  const double coverage_s = (dx / feed) * o.tool.padArea() / (dx * dx);
+  const double expected = o.process.preston_m2_per_N * p * v * coverage_s;
+  const auto box = boxStats(r.removal_m, part, 15e-3 - o.tool.padRadius() - 1e-3);
+  REQUIRE(box.n > 500);
+  CHECK(box.mean == Approx(expected).epsilon(1e-3));
+  CHECK((box.max - box.min) / box.mean < 1e-3);
+  CHECK(r.pressure.partial_contact_points == 0);
+  CHECK(r.pressure.lift_off_points == 0);
+  // The footprint-mean speed of the sampled pad is the closed-form (2/3)ωR (feed 2 % of ωR).
+  const PadKernel k = makePadKernel(o.tool, {feed, 0.0}, dx, dx);
+  CHECK(k.mean_speed_m_per_s == Approx(v).epsilon(1e-3));
+  CHECK(k.area_m2 == Approx(o.tool.padArea()).epsilon(1e-4));
+}
+
+namespace {
+/// Runs `passes` passes of a uniform raster over a sine ripple; returns the fitted decay rate
+/// [1/s of coverage] and the closed-form rate k_p·v̄·k_w·T(λ).
+std::pair<double, double> rippleDecayRate(const SimulationOptions& o, double wavelength,
+                                          double half_part, double half_raster, int passes) {
+  const double dx = 0.25e-3, feed = 50e-3;
+  metrology::Surface part = flatSquare(half_part, dx);
+  RippleSpec ripple;
+  ripple.pattern = RipplePattern::kSine;
+  ripple.period_m = wavelength;
+  ripple.pv_m = 300e-9;
+  for (Eigen::Index iy = 0; iy < part.ny(); ++iy) {
+    for (Eigen::Index ix = 0; ix < part.nx(); ++ix) {
+      part.height_m(iy, ix) = rippleHeight(ripple, part.x(ix), part.y(iy));
+    }
+  }
+  const toolpath::Path path = everyPixelRaster(half_raster, dx, feed, passes);
+  const double interior = std::max(half_raster - o.tool.padRadius() - 0.5e-3,
+                                   wavelength / 2);
+  std::vector<double> t{0.0}, log_a{std::log(sineAmplitude(part, wavelength, interior))};
+  const double coverage_per_pass = (dx / feed) * o.tool.padArea() / (dx * dx);
+  SimulationOptions opts = o;
+  opts.engine.snapshot_every_passes = 1;
+  const SimulationResult r = simulate(opts, part, path);
+  REQUIRE(r.snapshots.size() == static_cast<std::size_t>(passes));
+  for (const auto& snap : r.snapshots) {
+    t.push_back(coverage_per_pass * (snap.pass + 1));
+    log_a.push_back(std::log(sineAmplitude(snap.surface, wavelength, interior)));
+  }
+  // Least-squares slope of log amplitude against coverage time.
+  const double n = static_cast<double>(t.size());
+  double st = 0, sl = 0, stt = 0, stl = 0;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    st += t[i];
+    sl += log_a[i];
+    stt += t[i] * t[i];
+    stl += t[i] * log_a[i];
+  }
+  const double fitted = -(n * stl - st * sl) / (n * stt - st * st);
+  const PadKernel k = makePadKernel(o.tool, {feed, 0.0}, dx, dx);
+  const double closed = o.process.preston_m2_per_N * k.mean_speed_m_per_s *
+                        o.tool.winklerStiffness() * plateTransfer(o.tool, wavelength);
+  return {fitted, closed};
+}
+}  // namespace
+
+TEST_CASE("a sine ripple under a rigid plate decays at k_p·v·k_w·T", "[removal][smoothing]") {
+  SimulationOptions o = smallToolOptions();
+  o.tool.plate_bending_stiffness_Nm = 33.0;  // λ_c ≈ 40 mm: T(4 mm) = 0.9999
+  REQUIRE(o.tool.criticalWavelength() == Approx(40e-3).epsilon(0.01));
+  const auto [fitted, closed] = rippleDecayRate(o, 4e-3, 25e-3, 15e-3, 5);
+  CHECK(fitted == Approx(closed).epsilon(0.02));
+  // Also the FFT engine's result must not depend on how the path is sliced.
+  SimulationOptions fine = o;
+  fine.engine.lines_per_slice = 1;
+  const auto [fitted_fine, closed_fine] = rippleDecayRate(fine, 4e-3, 25e-3, 15e-3, 2);
+  CHECK(fitted_fine == Approx(closed_fine).epsilon(0.02));
+}
+
+TEST_CASE("a ripple much longer than λ_c is not smoothed", "[removal][smoothing]") {
+  SimulationOptions o = smallToolOptions();
+  o.tool.plate_bending_stiffness_Nm = 2e-4;  // λ_c ≈ 2 mm
+  REQUIRE(o.tool.criticalWavelength() == Approx(2e-3).epsilon(0.01));
+  const double lambda = 20e-3;  // T = 1e-4
+  const auto [fitted, closed] = rippleDecayRate(o, lambda, 30e-3, 20e-3, 2);
+  const double rigid = closed / plateTransfer(o.tool, lambda);  // the T = 1 rate
+  CHECK(std::abs(fitted) < 0.01 * rigid);
+  // while a ripple at λ_c itself decays at half the rigid rate (T(λ_c) = 1/2)
+  CHECK(plateTransfer(o.tool, o.tool.criticalWavelength()) == Approx(0.5));
+}
+
+TEST_CASE("Gaussian TIF on a raster leaves a path ripple PV/z̄ = 4·exp(−2π²σ²/s²)",
+          "[removal][raster]") {
+  SimulationOptions o = smallToolOptions();
+  o.tool.contact_profile = ContactProfile::kGaussian;
+  o.tool.gaussian_sigma_m = 2e-3;  // truncated at R = 5σ
+  o.tool.spindle_rpm = 0.0;        // a dragged pad: v_rel = feed everywhere
+  const double dx = 0.25e-3, pitch = 6e-3;
+  const metrology::Surface part = flatSquare(40e-3, dx);
+  PlanarRasterSpec spec;
+  spec.half_width_m = 30e-3;
+  spec.pitch_m = pitch;
+  spec.step_m = dx;
+  spec.feed_m_per_s = 0.1;
+  const SimulationResult r = simulate(o, part, planarRaster(spec));
+  // Across-line profile averaged along the lines over the interior.
+  const double half = 12e-3;
+  const auto box = boxStats(r.removal_m, part, half);
+  std::vector<double> profile;
+  for (Eigen::Index iy = 0; iy < part.ny(); ++iy) {
+    if (std::abs(part.y(iy)) > half) continue;
+    double sum = 0;
+    int n = 0;
+    for (Eigen::Index ix = 0; ix < part.nx(); ++ix) {
+      if (std::abs(part.x(ix)) > half) continue;
+      sum += r.removal_m(iy, ix);
+      ++n;
+    }
+    profile.push_back(sum / n);
+  }
+  const auto [lo, hi] = std::minmax_element(profile.begin(), profile.end());
+  const double x = 2 * std::numbers::pi * std::numbers::pi * 4e-6 / (pitch * pitch);
+  CHECK((*hi - *lo) / box.mean == Approx(4 * std::exp(-x)).epsilon(0.05));
+}
+
+TEST_CASE("normal error changes removal by −K_s·e_n/F; lift-off at e_n ≥ δ0", "[removal][head]") {
+  SimulationOptions o;
+  o.tool.pad_diameter_m = 20e-3;
+  o.tool.spring_stiffness_N_per_m = 800.0;
+  o.tool.nominal_compression_m = 2e-3;  // F0 = 1.6 N ≈ 5.1 kPa
+  const double f0 = headForce(o.tool, 0.0);
+  const double dx = 0.5e-3;
+  const metrology::Surface part = flatSquare(20e-3, dx);
+  PlanarRasterSpec spec;
+  spec.half_width_m = 12e-3;
+  spec.pitch_m = dx;
+  spec.step_m = dx;
+  const toolpath::Path path = planarRaster(spec);
+  auto mean_removal = [&](double e_n, SimulationResult* out = nullptr) {
+    std::vector<toolpath::PathError> errors(path.points.size());
+    for (auto& e : errors) e.normal_m = e_n;
+    SimulationResult r = simulate(o, part, path, errors);
+    const double m = boxStats(r.removal_m, part, 1e-3).mean;
+    if (out) *out = std::move(r);
+    return m;
+  };
+  const double z0 = mean_removal(0.0);
+  REQUIRE(z0 > 0.0);
+  for (const double e_n : {-0.4e-3, 0.3e-3, 1.5e-3}) {
+    const double relative = mean_removal(e_n) / z0 - 1.0;
+    CHECK(relative == Approx(-o.tool.spring_stiffness_N_per_m * e_n / f0).epsilon(1e-6));
+  }
+  for (const double e_n : {2e-3, 3e-3}) {
+    SimulationResult r;
+    CHECK(mean_removal(e_n, &r) == 0.0);
+    CHECK(r.removal_m.abs().maxCoeff() == 0.0);
+    CHECK(r.pressure.lift_off_points == static_cast<long>(path.points.size()));
+  }
+  // A pneumatic head ignores e_n.
+  o.tool.head = HeadType::kPneumatic;
+  o.tool.pneumatic_force_N = f0;
+  CHECK(mean_removal(1.5e-3) == Approx(z0).epsilon(1e-9));
+}
+
+TEST_CASE("tilt gives a k_w·δθ·x pressure gradient unless gimballed; big tilt lifts one side",
+          "[removal][tilt]") {
+  SimulationOptions o = smallToolOptions();
+  const double dx = 0.25e-3;
+  const metrology::Surface part = flatSquare(15e-3, dx);
+  toolpath::Path path;
+  toolpath::DwellPoint p;
+  p.dwell_s = 1.0;
+  path.points.push_back(p);  // one dwell at the origin, feed 0 (symmetric spin kernel)
+  const double p0 = o.tool.pneumatic_force_N / o.tool.padArea();
+  const double k_w = o.tool.winklerStiffness();
+  const double theta = 0.5 * p0 / (k_w * o.tool.padRadius());  // full contact
+  std::vector<toolpath::PathError> errors(1);
+  errors[0].tilt_along_rad = theta;
+  const Eigen::Index c = part.nx() / 2, off = 20;  // ±5 mm along x
+  for (const EngineType engine : {EngineType::kFft, EngineType::kExact}) {
+    o.engine.type = engine;
+    o.tool.gimballed = false;
+    SimulationResult r = simulate(o, part, path, errors);
+    const double x = off * dx;
+    CHECK(r.removal_m(c, c + off) / r.removal_m(c, c - off) ==
+          Approx((p0 + k_w * theta * x) / (p0 - k_w * theta * x)).epsilon(1e-4));
+    CHECK(r.pressure.partial_contact_points == 0);
+    o.tool.gimballed = true;
+    r = simulate(o, part, path, errors);
+    CHECK(r.removal_m(c, c + off) / r.removal_m(c, c - off) == Approx(1.0).epsilon(1e-9));
+  }
+  // Four times the tilt: the −x rim lifts off, the pressure re-balances (both engines agree).
+  o.tool.gimballed = false;
+  errors[0].tilt_along_rad = 4 * theta;
+  o.engine.type = EngineType::kFft;
+  const SimulationResult b = simulate(o, part, path, errors);
+  o.engine.type = EngineType::kExact;
+  const SimulationResult a = simulate(o, part, path, errors);
+  CHECK(a.pressure.partial_contact_points == 1);
+  CHECK(b.pressure.partial_contact_points == 1);
+  CHECK(a.removal_m(c, c - 36) == 0.0);  // x = −9 mm: lifted
+  CHECK(a.removal_m(c, c + 36) > 0.0);
+  CHECK((a.removal_m - b.removal_m).abs().maxCoeff() < 1e-12 * a.removal_m.abs().maxCoeff());
+}
+
+TEST_CASE("mass balance: removed volume = Σ k_p·F·v̄·dt in full contact", "[removal][mass]") {
+  SimulationOptions o;
+  o.tool.pad_diameter_m = 10e-3;
+  o.tool.spring_stiffness_N_per_m = 200.0;  // F0 = 0.4 N = 5.1 kPa on Φ10
+  o.process.preston_m2_per_N = 5e-13;
+  InitialSurfaceSpec spec;
+  spec.part_diameter_m = 40e-3;
+  spec.spacing_m = 0.25e-3;
+  spec.ripple.pattern = RipplePattern::kNone;
+  const metrology::Surface part = makeInitialSurface(spec);
+  PlanarRasterSpec rs;
+  rs.half_width_m = 9e-3;
+  rs.pitch_m = 2e-3;
+  rs.step_m = 0.5e-3;
+  rs.passes = 2;
+  rs.pass_shift_fraction = 0.37;
+  const toolpath::Path path = planarRaster(rs);
+  std::vector<toolpath::PathError> errors(path.points.size());
+  double expected = 0.0;
+  const PadKernel k = makePadKernel(o.tool, {rs.feed_m_per_s, 0.0}, spec.spacing_m,
+                                    spec.spacing_m);
+  for (std::size_t i = 0; i < errors.size(); ++i) {
+    const double s = static_cast<double>(i);
+    errors[i].normal_m = 0.8e-3 * std::sin(0.013 * s);
+    errors[i].along_m = 0.3e-3 * std::cos(0.007 * s);
+    errors[i].across_m = 0.2e-3 * std::sin(0.011 * s);
+    expected += o.process.preston_m2_per_N * headForce(o.tool, errors[i].normal_m) *
+                k.mean_speed_m_per_s * path.points[i].dwell_s;
+  }
+  for (const EngineType engine : {EngineType::kFft, EngineType::kExact}) {
+    o.engine.type = engine;
+    const SimulationResult r = simulate(o, part, path, errors);
+    const double volume = r.removal_m.sum() * spec.spacing_m * spec.spacing_m;
+    CHECK(volume == Approx(expected).epsilon(1e-6));
+    CHECK(r.summary.passes.back().removed_volume_m3 == Approx(volume).epsilon(1e-12));
+    CHECK(r.pressure.partial_contact_points == 0);
+  }
+}
+
+TEST_CASE("engines A and B agree on a Φ40 mm part with path errors", "[removal][engines]") {
+  InitialSurfaceSpec spec = InitialSurfaceSpec::ExperimentI();
+  spec.part_diameter_m = 40e-3;
+  spec.spacing_m = 0.25e-3;
+  const metrology::Surface part = makeInitialSurface(spec);
+  SimulationOptions o;
+  o.tool.pad_diameter_m = 20e-3;
+  o.tool.spring_stiffness_N_per_m = 800.0;  // 5.1 kPa
+  o.process.preston_m2_per_N = 1.6e-12;
+  PlanarRasterSpec rs;
+  rs.half_width_m = 28e-3;
+  rs.pitch_m = 4e-3;
+  rs.step_m = 0.5e-3;
+  rs.passes = 2;
+  rs.rotate_passes = true;
+  const toolpath::Path path = planarRaster(rs);
+  std::vector<toolpath::PathError> errors(path.points.size());
+  for (std::size_t i = 0; i < errors.size(); ++i) {
+    const Eigen::Vector3d& q = path.points[i].position_m;
+    errors[i].normal_m = 0.3e-3 + 10e-3 * q.x();        // offset + gradient
+    errors[i].across_m = 0.2e-3 + 5e-3 * q.y();
+    errors[i].tilt_along_rad = 1e-4 * (0.5 + 20 * q.y());  // some pads lose contact
+  }
+  o.engine.type = EngineType::kFft;
+  const SimulationResult b = simulate(o, part, path, errors);
+  o.engine.type = EngineType::kExact;
+  const SimulationResult a = simulate(o, part, path, errors);
+  const double n = static_cast<double>(part.validCount());
+  const auto rms = [&](const metrology::Grid& g) {
+    return std::sqrt(part.valid.select(g.square(), 0.0).sum() / n);
+  };
+  const double removal_rms = rms(a.removal_m);
+  const double diff_rms = rms(a.removal_m - b.removal_m);
+  INFO("removal rms " << removal_rms * 1e9 << " nm, A-B rms " << diff_rms * 1e9 << " nm, "
+                      << a.summary.BriefReport() << " | " << b.summary.BriefReport());
+  CHECK(diff_rms <= 0.01 * removal_rms);
+  // The difference is also small against the ripple-driven part (removal about its mean).
+  const double mean = part.valid.select(a.removal_m, 0.0).sum() / n;
+  CHECK(diff_rms <= 0.05 * rms(part.valid.select(a.removal_m - mean, 0.0)));
+  CHECK(a.pressure.partial_contact_points > 0);
+  CHECK(b.pressure.partial_contact_points ==
+        Approx(a.pressure.partial_contact_points).epsilon(0.05));
+  CHECK(a.pressure.lift_off_points == b.pressure.lift_off_points);
+  CHECK(a.pressure.contact_points == b.pressure.contact_points);
+}
+
+TEST_CASE("options validation names the field", "[removal][options]") {
+  std::string error;
+  SimulationOptions o;
+  CHECK(o.IsValid(&error));
+  CHECK(o.tool.padArea() * 5000.0 == Approx(headForce(o.tool, 0.0)).epsilon(1e-3));
+  CHECK(spinMeanSpeed(o.tool) > 0.1);
+  CHECK(spinMeanSpeed(o.tool) < 1.0);
+  CHECK(o.tool.criticalWavelength() == Approx(10e-3).epsilon(0.02));
+  auto expect_error = [&](SimulationOptions bad, const std::string& field) {
+    std::string e;
+    CHECK_FALSE(bad.IsValid(&e));
+    CHECK(e.find(field) != std::string::npos);
+  };
+  SimulationOptions bad = o;
+  bad.tool.pad_diameter_m = 1e-3;
+  expect_error(bad, "tool.pad_diameter_m");
+  bad = o;
+  bad.tool.spring_stiffness_N_per_m = 1e5;  // 160 kPa
+  expect_error(bad, "nominal pressure");
+  bad = o;
+  bad.tool.orbit_radius_m = 15e-3;
+  expect_error(bad, "tool.orbit_radius_m");
+  bad = o;
+  bad.process.preston_m2_per_N = 1e-9;
+  expect_error(bad, "process.preston_m2_per_N");
+  bad = o;
+  bad.process.pitch_m = 50e-3;
+  expect_error(bad, "process.pitch_m");
+  bad = o;
+  bad.process.passes = 0;
+  expect_error(bad, "process.passes");
+  bad = o;
+  bad.engine.lines_per_slice = 0;
+  expect_error(bad, "engine.lines_per_slice");
+  bad = o;
+  bad.tool.contact_profile = ContactProfile::kGaussian;
+  bad.tool.gaussian_sigma_m = 0.0;
+  expect_error(bad, "tool.gaussian_sigma_m");
+
+  // Boundary errors of simulate().
+  const metrology::Surface part = flatSquare(10e-3, 0.5e-3);
+  toolpath::Path path;
+  path.points.resize(3);
+  std::vector<toolpath::PathError> two(2);
+  CHECK_THROWS_AS(simulate(o, part, path, two), std::invalid_argument);
+  path.points[1].dwell_s = -1.0;
+  CHECK_THROWS_AS(simulate(o, part, path), std::invalid_argument);
+  SimulationOptions invalid = o;
+  invalid.process.passes = 0;
+  path.points[1].dwell_s = 0.0;
+  CHECK_THROWS_WITH(simulate(invalid, part, path), Catch::Contains("process.passes"));
+  InitialSurfaceSpec spec;
+  spec.spacing_m = 0.0;
+  CHECK_FALSE(spec.IsValid(&error));
+  CHECK(error.find("spacing_m") != std::string::npos);
+}
+
+TEST_CASE("head force and plate transfer closed forms", "[removal][tool]") {
+  Tool t;
+  CHECK(headForce(t, 0.0) == Approx(t.spring_stiffness_N_per_m * t.nominal_compression_m));
+  CHECK(headForce(t, t.nominal_compression_m) == 0.0);
+  CHECK(headForce(t, 1.0) == 0.0);
+  CHECK(plateTransfer(t, t.criticalWavelength()) == Approx(0.5));
+  CHECK(plateTransfer(t, 0.5 * t.criticalWavelength()) == Approx(16.0 / 17.0));
+  CHECK(plateTransferAtFrequency(t, 1.0 / (2 * t.criticalWavelength())) == Approx(1.0 / 17.0));
+  CHECK(plateTransferAtFrequency(t, 0.0) == 0.0);
+  CHECK(t.criticalWavelength() ==
+        Approx(2 * std::numbers::pi *
+               std::pow(t.plate_bending_stiffness_Nm / (t.pad_modulus_Pa / t.pad_thickness_m),
+                        0.25)));
+}
+
+TEST_CASE("initial surfaces: the experiments' ripples and a seeded power-law background",
+          "[removal][initial]") {
+  InitialSurfaceSpec s = InitialSurfaceSpec::ExperimentI();
+  s.part_diameter_m = 40e-3;
+  s.background.rms_m = 0.0;
+  const metrology::Surface ripple = makeInitialSurface(s);
+  const double pv = ripple.valid.select(ripple.height_m, -1.0).maxCoeff() -
+                    ripple.valid.select(ripple.height_m, 1.0).minCoeff();
+  CHECK(pv == Approx(300e-9).epsilon(1e-3));
+  CHECK(ripple.height_m(ripple.ny() / 2, ripple.nx() / 2 + 5) ==
+        Approx(150e-9 * std::sin(2 * std::numbers::pi * 1e-3 / 4e-3)));
+  CHECK(ripple.valid(0, 0) == false);
+  CHECK(ripple.height_m(0, 0) == 0.0);
+  const double r_max = 20e-3;
+  CHECK(ripple.valid(ripple.ny() / 2, 0) == (std::abs(ripple.x(0)) <= r_max));
+
+  s.ripple.pattern = RipplePattern::kNone;
+  s.background.rms_m = 5e-9;
+  const metrology::Surface a = makeInitialSurface(s);
+  const metrology::Surface b = makeInitialSurface(s);
+  s.background.seed = 2;
+  const metrology::Surface c = makeInitialSurface(s);
+  const double n = static_cast<double>(a.validCount());
+  const double mean = a.valid.select(a.height_m, 0.0).sum() / n;
+  CHECK(mean == Approx(0.0).margin(1e-15));
+  CHECK(std::sqrt(a.valid.select(a.height_m.square(), 0.0).sum() / n) == Approx(5e-9));
+  CHECK((a.height_m == b.height_m).all());
+  CHECK((a.height_m - c.height_m).abs().maxCoeff() > 1e-9);
+
+  for (const auto& preset : {InitialSurfaceSpec::ExperimentI(), InitialSurfaceSpec::ExperimentII(),
+                             InitialSurfaceSpec::ExperimentIII()}) {
+    std::string error;
+    CHECK(preset.IsValid(&error));
+  }
+  CHECK(InitialSurfaceSpec::ExperimentIII().ripple.period_m == 4.4e-3);
+}
