@@ -22,7 +22,9 @@ struct IkOptions {
   int max_iterations = 100;              ///< DLS iterations, ≥ 1 (our choice: converges in < 10)
   double position_tolerance_m = 1e-12;   ///< stop when ‖Δp‖ below [m], > 0
   double orientation_tolerance_rad = 1e-12;  ///< stop when ‖Δφ‖ below [rad], > 0
-  double damping = 1e-6;                 ///< DLS damping λ² [m²], ≥ 0 (Wampler 1986 style)
+  /// DLS damping λ² [m²], ≥ 0 (Wampler 1986 style): the initial value, then Levenberg's rule
+  /// (×10 after a rejected step, ÷10 after an accepted one).
+  double damping = 1e-6;
   /// Accepted final residuals: the result is kSuccess only below these (FK(IK(X)) = X checks).
   double accept_position_m = 1e-9;
   double accept_orientation_rad = 1e-9;
@@ -35,7 +37,7 @@ struct IkResult {
   IkStatus status = IkStatus::kNotConverged;
   std::string message;            ///< why, when not kSuccess
   JointVector q = JointVector::Zero();
-  int iterations = 0;             ///< DLS iterations used (0 for a pure closed-form answer)
+  int iterations = 0;             ///< DLS iterations used, all seeds (0: pure closed form)
   double position_error_m = 0;    ///< ‖p(q) − p_target‖
   double orientation_error_rad = 0;
   [[nodiscard]] bool ok() const { return status == IkStatus::kSuccess; }

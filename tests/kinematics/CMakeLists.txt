@@ -1,3 +1,3 @@
 smoothsim_test(NAME kinematics_test
-  SOURCES forward_kinematics_test.cpp
+  SOURCES forward_kinematics_test.cpp jacobians_test.cpp inverse_kinematics_test.cpp
   DEPS smoothsim::kinematics)
