@@ -19,6 +19,13 @@ std::string complianceTermName(int k) {
   return kNames[k];
 }
 
+std::string gainTermName(int j) {
+  if (j < 0 || j >= kNumGainTerms) {
+    throw std::invalid_argument(fmt::format("gainTermName: index {} outside [0, {})", j, kNumGainTerms));
+  }
+  return fmt::format("gain{}", j + 1);
+}
+
 Eigen::Matrix<double, km::kNumJoints, kNumComplianceTerms> complianceBasis(
     const km::RobotModel& nominal, const km::JointVector& q) {
   km::RobotModel chain = nominal;
@@ -41,9 +48,13 @@ Eigen::Matrix<double, km::kNumJoints, kNumComplianceTerms> complianceBasis(
 }
 
 km::JointVector deflectedJoints(const TrackerModel& model, const km::JointVector& q) {
-  if (!model.has_compliance) return q;
-  const Eigen::Map<const Eigen::Vector3d> c(model.compliance_rad_per_m.data());
-  return q + complianceBasis(model.nominal, q) * c;
+  km::JointVector out = q;
+  if (model.has_compliance) {
+    const Eigen::Map<const Eigen::Vector3d> c(model.compliance_rad_per_m.data());
+    out += complianceBasis(model.nominal, q) * c;
+  }
+  if (model.has_joint_gain) out += model.joint_gain.cwiseProduct(q);
+  return out;
 }
 
 Eigen::Vector3d predictReflector(const TrackerModel& model, const km::JointVector& q, int reflector) {

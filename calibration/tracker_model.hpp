@@ -17,6 +17,10 @@
 // h_2(o_2)), so the three terms span the lumped-mass gravity torques of J2 and J3 of any mass
 // distribution along the arm, up to the small wrist/tool offsets. Positive Δq is the positive
 // joint sense, as kinematics::GravityCompliance (Δq_j = compliance_j·τ_j).
+//
+// Joint gains (non-geometric, optional): a transmission-ratio / encoder-scale error makes the real
+// joint angle (1 + g_j)·q_j, i.e. Δq_j = g_j·q_j (dimensionless g_j, q_j the controller's angle
+// from its zero). On the IRB120 data set the J1 gain is the largest non-gravity effect.
 
 #include "calibration/measurement.hpp"
 #include "kinematics/robot_model.hpp"
@@ -32,8 +36,13 @@ namespace smoothsim::calibration {
 inline constexpr int kNumComplianceTerms = 3;
 using ComplianceCoefficients = std::array<double, kNumComplianceTerms>;  ///< c_0..c_2 [rad/m]
 
+inline constexpr int kNumGainTerms = kinematics::kNumJoints;
+
 /// "c2_elbow_rad_per_m", "c2_wrist_rad_per_m", "c3_wrist_rad_per_m".
 std::string complianceTermName(int k);
+
+/// "gain1", …, "gain6" (dimensionless, Δq_j = g_j·q_j).
+std::string gainTermName(int j);
 
 /// ∂Δq/∂c at commanded q (6 × 3) [m]: column k is the joint-space shape of term k (rows 1 and 2,
 /// i.e. joints 2 and 3, are the only non-zero ones). Uses `nominal`'s joints only.
@@ -51,9 +60,11 @@ struct TrackerModel {
   std::vector<Eigen::Vector3d> flange_p_smr_m;
   bool has_compliance = false;
   ComplianceCoefficients compliance_rad_per_m{};  ///< zero without compliance
+  bool has_joint_gain = false;
+  kinematics::JointVector joint_gain = kinematics::JointVector::Zero();  ///< g_j, zero without
 };
 
-/// The joint angles the arm really has at commanded q: q + Δq (identity without compliance).
+/// The joint angles the arm really has at commanded q: q + B(q)·c + g∘q (q without terms).
 kinematics::JointVector deflectedJoints(const TrackerModel& model, const kinematics::JointVector& q);
 
 /// Predicted centre of reflector `reflector` in the tracker frame at commanded q [m]. Throws

@@ -1,5 +1,6 @@
 #include "calibration/tracker_problem.hpp"
 
+#include "kinematics/forward_kinematics.hpp"
 #include "kinematics/jacobians.hpp"
 #include "kinematics/parameters.hpp"
 
@@ -46,7 +47,7 @@ std::vector<double> huberWeights(const std::vector<double>& errors_m, double thr
 }
 
 TrackerProblem::TrackerProblem(TrackerModel start, MeasurementSet train, MeasurementSet test,
-                               const ParameterMask& mask, bool compliance,
+                               const ParameterMask& mask, const TrackerTerms& terms,
                                const ProblemOptions& options)
     : start_(std::move(start)), train_(std::move(train)), test_(std::move(test)) {
   std::string why;
@@ -73,8 +74,10 @@ TrackerProblem::TrackerProblem(TrackerModel start, MeasurementSet train, Measure
           "ParameterMask.fixed: index {} outside the layout [0, {})", i, km::kNumParams));
     }
   }
-  layout_size_ = km::kNumParams + 3 * (R - 1) + kNumComplianceTerms;
-  compliance_ = compliance || start_.has_compliance;
+  compliance_start_ = km::kNumParams + 3 * (R - 1);
+  gain_start_ = compliance_start_ + kNumComplianceTerms;
+  layout_size_ = gain_start_ + kNumGainTerms;
+  joint_terms_ = terms.compliance || terms.joint_gain || start_.has_compliance || start_.has_joint_gain;
   weights_.assign(train_.size(), 1.0);
 
   // Candidates and their status (problem.hpp rules for the 39 entries).
@@ -85,7 +88,6 @@ TrackerProblem::TrackerProblem(TrackerModel start, MeasurementSet train, Measure
     ParameterReport& e = entries[static_cast<std::size_t>(i)];
     e.index = i;
     e.name = layoutName(i);
-    const int compliance_start = layout_size_ - kNumComplianceTerms;
     bool wanted = false;
     if (i < km::param::kA) wanted = mask.alpha;
     else if (i < km::param::kD) wanted = mask.a;
@@ -94,8 +96,9 @@ TrackerProblem::TrackerProblem(TrackerModel start, MeasurementSet train, Measure
     else if (i < km::param::kBaseTranslation) {
       wanted = mask.beta && nominal.joints[static_cast<std::size_t>(i - km::param::kBeta)].hayati;
     } else if (i < km::param::kToolTranslation) wanted = mask.base;
-    else if (i < compliance_start) wanted = mask.tool;
-    else wanted = compliance;
+    else if (i < compliance_start_) wanted = mask.tool;
+    else if (i < gain_start_) wanted = terms.compliance;
+    else wanted = terms.joint_gain;
     if (std::find(mask.fixed.begin(), mask.fixed.end(), i) != mask.fixed.end()) wanted = false;
     if (!wanted) {
       e.status = ParameterStatus::kFixedByMask;
@@ -187,18 +190,18 @@ TrackerProblem::TrackerProblem(TrackerModel start, MeasurementSet train, Measure
     if (kept.empty() || e.column_norm == 0.0) continue;
     const Eigen::VectorXd w = qr.solve(Eigen::VectorXd(J.col(i)));
     report.combinations.col(i) = w;
-    std::string terms;
+    std::string combination;
     for (std::size_t k = 0; k < kept.size(); ++k) {
       const double wk = w[static_cast<Eigen::Index>(k)];
       if (std::abs(wk) * norms[kept[k]] / e.column_norm > 1e-3) {
-        terms += fmt::format(" {:+.4g}·{}", wk, entries[static_cast<std::size_t>(kept[k])].name);
+        combination += fmt::format(" {:+.4g}·{}", wk, entries[static_cast<std::size_t>(kept[k])].name);
       }
     }
     const double dependence = (Jk * w - J.col(i)).norm() / (e.column_norm * std::sqrt(rows));
     const std::string what = e.status == ParameterStatus::kHayati
                                  ? e.reason + fmt::format("; {} acts as", e.name)
                                  : fmt::format("{} acts as", e.name);
-    e.reason = fmt::format("{}{} (column dependent to {:.1e}); merged into those", what, terms, dependence);
+    e.reason = fmt::format("{}{} (column dependent to {:.1e}); merged into those", what, combination, dependence);
   }
 
   Eigen::MatrixXd Jf(J.rows(), static_cast<Eigen::Index>(kept.size()));
@@ -238,12 +241,12 @@ std::string TrackerProblem::layoutName(int i) const {
     throw std::invalid_argument(fmt::format("TrackerProblem: layout index {} outside [0, {})", i, layout_size_));
   }
   if (i < km::kNumParams) return km::parameterName(i);
-  const int compliance_start = layout_size_ - kNumComplianceTerms;
-  if (i < compliance_start) {
+  if (i < compliance_start_) {
     static constexpr const char* kAxes[] = {"x", "y", "z"};
     return fmt::format("smr{}_t{}_m", (i - kReflectorStart) / 3 + 2, kAxes[(i - kReflectorStart) % 3]);
   }
-  return complianceTermName(i - compliance_start);
+  if (i < gain_start_) return complianceTermName(i - compliance_start_);
+  return gainTermName(i - gain_start_);
 }
 
 std::string TrackerProblem::parameterName(int k) const { return layoutName(free_.at(static_cast<std::size_t>(k))); }
@@ -251,7 +254,7 @@ std::string TrackerProblem::parameterName(int k) const { return layoutName(free_
 bool TrackerProblem::isLength(int k) const {
   const int i = free_.at(static_cast<std::size_t>(k));
   if (i < km::kNumParams) return km::isLengthParameter(i);
-  return i < layout_size_ - kNumComplianceTerms;
+  return i < compliance_start_;
 }
 
 Eigen::VectorXd TrackerProblem::layoutErrors(const Eigen::VectorXd& x) const {
@@ -272,13 +275,15 @@ TrackerModel TrackerProblem::model(const Eigen::VectorXd& x) const {
   for (int r = 1; r < numReflectors(); ++r) {
     out.flange_p_smr_m[static_cast<std::size_t>(r)] -= full.segment<3>(kReflectorStart + 3 * (r - 1));
   }
-  const int compliance_start = layout_size_ - kNumComplianceTerms;
-  const bool any_compliance =
-      std::any_of(free_.begin(), free_.end(), [&](int i) { return i >= compliance_start; });
-  out.has_compliance = start_.has_compliance || any_compliance;
+  auto any_free = [&](int begin, int end) {
+    return std::any_of(free_.begin(), free_.end(), [&](int i) { return i >= begin && i < end; });
+  };
+  out.has_compliance = start_.has_compliance || any_free(compliance_start_, gain_start_);
+  out.has_joint_gain = start_.has_joint_gain || any_free(gain_start_, layout_size_);
   for (int k = 0; k < kNumComplianceTerms; ++k) {
-    out.compliance_rad_per_m[static_cast<std::size_t>(k)] -= full[compliance_start + k];
+    out.compliance_rad_per_m[static_cast<std::size_t>(k)] -= full[compliance_start_ + k];
   }
+  out.joint_gain -= full.segment<kNumGainTerms>(gain_start_);
   return out;
 }
 
@@ -287,22 +292,20 @@ void TrackerProblem::pointResidual(const TrackerModel& model, const Measurement&
   km::RobotModel robot = model.identified;
   robot.flange_T_tool.translation() = model.flange_p_smr_m[static_cast<std::size_t>(m.reflector)];
   const km::JointVector q = deflectedJoints(model, m.q_rad);
-  const km::PositionParamJacobian Jp = km::positionParameterJacobian(robot, q);
-  // p = toolPosition(robot, q) is frames[6]·s, recomputed here from the Jacobian's frames would
-  // need the frames; one extra FK is cheap next to the Jacobian.
-  *e = robot.world_T_base * (km::forwardKinematics(robot, q).base_T_flange * robot.flange_T_tool.translation()) -
-       m.tracker_p_smr_m;
+  *e = km::toolPosition(robot, q) - m.tracker_p_smr_m;
   if (J_full == nullptr) return;
+  const km::PositionParamJacobian Jp = km::positionParameterJacobian(robot, q);
   // ∂r/∂x = −∂p/∂δ (the model is G − x).
   J_full->setZero(3, layout_size_);
   J_full->leftCols<km::param::kToolTranslation>() = -Jp.leftCols<km::param::kToolTranslation>();
   const int tool_col = m.reflector == 0 ? km::param::kToolTranslation : kReflectorStart + 3 * (m.reflector - 1);
   J_full->middleCols<3>(tool_col) = -Jp.rightCols<3>();
-  // Compliance: ∂p/∂c = ∂p/∂q · ∂Δq/∂c (joint Jacobian at the deflected joints).
-  if (compliance_) {
+  // Joint terms: ∂p/∂c = ∂p/∂q · ∂Δq/∂c (joint Jacobian at the deflected joints).
+  if (joint_terms_) {
     const km::JointJacobian Jq = km::jointJacobian(robot, q);
-    J_full->rightCols<kNumComplianceTerms>() =
+    J_full->middleCols<kNumComplianceTerms>(compliance_start_) =
         -Jq.topRows<3>() * complianceBasis(model.nominal, m.q_rad);
+    J_full->middleCols<kNumGainTerms>(gain_start_) = -Jq.topRows<3>() * m.q_rad.asDiagonal();
   }
 }
 

@@ -13,7 +13,8 @@
 // Extended layout (size kinematics::kNumParams + 3·(R − 1) + kNumComplianceTerms):
 //   [0, 39)       kinematics/parameters.hpp (base = tracker_T_base, tool = reflector 0)
 //   [39, 39+3(R−1))  reflector r ≥ 1 translation in the flange frame [m] ("smr2_tx_m", …)
-//   last 3        compliance coefficients [rad/m] (tracker_model.hpp), candidates only when enabled
+//   next 3        compliance coefficients [rad/m] (tracker_model.hpp), candidates only when enabled
+//   last 6        joint gains g_j [1] (tracker_model.hpp), candidates only when enabled
 
 #include "calibration/measurement.hpp"
 #include "calibration/problem.hpp"
@@ -35,16 +36,23 @@ struct TrackerIdentifiability {
   int num_poses = 0;
 };
 
+/// Non-geometric terms to identify (tracker_model.hpp).
+struct TrackerTerms {
+  bool compliance = false;  ///< gravity compliance of J2/J3 (3 coefficients)
+  bool joint_gain = false;  ///< transmission-ratio errors of the six joints
+};
+
 class TrackerProblem {
  public:
   /// `start`: the model the problem linearises around (usually registerFrames() on the nominal);
   /// its flange_p_smr_m sets the reflector count R; measurements must use reflectors 0..R−1.
   /// `mask`: DH groups as in problem.hpp; `mask.base` frees tracker_T_base, `mask.tool` frees
-  /// every reflector centre. `compliance` adds the three compliance terms as candidates.
+  /// every reflector centre. `terms` adds the non-geometric terms as candidates.
   /// Throws std::invalid_argument on an empty training set, a bad reflector index, non-finite
   /// data, fewer training poses than free parameters, or invalid options.
   TrackerProblem(TrackerModel start, MeasurementSet train, MeasurementSet test,
-                 const ParameterMask& mask, bool compliance, const ProblemOptions& options = {});
+                 const ParameterMask& mask, const TrackerTerms& terms = {},
+                 const ProblemOptions& options = {});
 
   [[nodiscard]] int numParameters() const { return static_cast<int>(free_.size()); }
   [[nodiscard]] int numResiduals() const { return 3 * static_cast<int>(train_.size()); }
@@ -98,7 +106,8 @@ class TrackerProblem {
   MeasurementSet train_, test_;
   std::vector<double> weights_;
   int layout_size_ = 0;
-  bool compliance_ = false;  // compliance terms active (candidates or in the start model)
+  bool joint_terms_ = false;  // non-geometric terms active (candidates or in the start model)
+  int compliance_start_ = 0, gain_start_ = 0;  // extended-layout offsets
   std::vector<int> free_;
   Eigen::VectorXd scales_, lower_, upper_;
   TrackerIdentifiability ident_;
