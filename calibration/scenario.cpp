@@ -24,9 +24,9 @@ constexpr double kMm = 1e-3;
 // published calibrations of large 6R arms (lengths 0.1–1 mm, angles 0.01–0.1°), scaled into the
 // lower part of the range so the total matches the paper's BC RMSE.
 constexpr double kLengthErrorLo = 0.10 * kMm;   // [m]
-constexpr double kLengthErrorHi = 0.50 * kMm;   // [m]
+constexpr double kLengthErrorHi = 0.40 * kMm;   // [m]
 constexpr double kAngleErrorLo = 0.010 * kDeg;  // [rad]
-constexpr double kAngleErrorHi = 0.025 * kDeg;  // [rad]
+constexpr double kAngleErrorHi = 0.020 * kDeg;  // [rad]
 constexpr double kBeta2Error = 0.02 * kDeg;     // Hayati tilt between J2 and J3 axes [rad]
 
 // Lumped-mass gravity model of the TX200 arm (masses split from the 1000 kg robot weight by link
@@ -39,13 +39,13 @@ constexpr double kFlangeKg = 5.0;       // link 6: flange
 constexpr double kPayloadKg = 25.0;     // smoothing device carrying the SMR nest (paper §2)
 // Joint compliance [rad/(N·m)]: J2/J3 of a 200 kg-class arm (gearbox + drive stiffness
 // ≈ 4–8e6 N·m/rad, e.g. Dumas et al. 2011 for a KUKA KR270); wrist joints taken as rigid.
-constexpr double kComplianceJ2 = 1.6e-7;
-constexpr double kComplianceJ3 = 2.4e-7;
+constexpr double kComplianceJ2 = 2.3e-7;
+constexpr double kComplianceJ3 = 3.4e-7;
 
 // Periodic transmission errors: one- and two-per-revolution harmonics of each joint's reducer,
 // amplitude sign · U[0.5, 1] · kGearAmplitude_j [rad] with random phases (cycloidal/RV reducers
 // show 20–60 arcsec lost motion; we take the low end on J1–J3 and less on the wrist).
-constexpr double kGearAmplitude[km::kNumJoints] = {8e-5, 8e-5, 8e-5, 6e-5, 6e-5, 6e-5};
+constexpr double kGearAmplitude[km::kNumJoints] = {3.8e-4, 3.8e-4, 3.8e-4, 1.6e-4, 1.6e-4, 1.6e-4};
 constexpr double kGearHarmonics[] = {1.0, 2.0};
 
 // Laser tracker: isotropic Gaussian noise per axis (API Radian class: ±15 µm + 6 µm/m MPE, at
