@@ -42,30 +42,6 @@ double validMean(const Surface& surface, const char* where) {
   return surface.valid.select(surface.height_m, 0.0).sum() / static_cast<double>(n);
 }
 
-// Accumulates Σ_lines |Z_k|² and Σ_lines Σ_valid w² for the rows of `lines` (the mean-removed,
-// zero-filled data as a grid whose rows are the lines) with validity `valid` (same layout).
-// Writes into a RowFft's own buffer: no copy of the spectrum.
-template <typename Data, typename Valid>
-void accumulateLines(const Data& lines, const Valid& valid, const Eigen::VectorXd& w,
-                     Eigen::VectorXd& power, double& weight, Eigen::Index& n_lines) {
-  const Eigen::Index rows = lines.rows();
-  const Eigen::Index n = lines.cols();
-  RowFft fft(rows, n);
-  auto real = fft.realBuffer();
-  for (Eigen::Index r = 0; r < rows; ++r) {
-    double line_weight = 0.0;
-    for (Eigen::Index c = 0; c < n; ++c) {
-      const bool ok = valid(r, c);
-      real(r, c) = ok ? lines(r, c) * w(c) : 0.0;
-      line_weight += ok ? w(c) * w(c) : 0.0;
-    }
-    if (line_weight > 0.0) ++n_lines;
-    weight += line_weight;
-  }
-  fft.executeForward();
-  power += fft.spectrumBuffer().abs2().colwise().sum().transpose().matrix();
-}
-
 std::string lowerCase(std::string s) {
   for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return s;
@@ -124,44 +100,111 @@ std::string PsdOptions::describe(bool two_dimensional) const {
   return out;
 }
 
-Psd1d psd1d(const Surface& surface, const PsdOptions& options) {
-  const Eigen::Index nx = surface.nx();
-  const Eigen::Index ny = surface.ny();
-  const double mean = validMean(surface, "psd1d");
-  const double offset = options.remove_mean ? mean : 0.0;
+Psd1dEngine::Psd1dEngine(Eigen::Index ny, Eigen::Index nx, const PsdOptions& options)
+    : options_(options), ny_(ny), nx_(nx) {
   const bool rows = options.direction != PsdDirection::kColumns;
   const bool cols = options.direction != PsdDirection::kRows;
-  if (options.direction == PsdDirection::kBoth &&
-      (nx != ny || std::abs(surface.dx_m - surface.dy_m) > 1e-9 * surface.dx_m)) {
-    throw std::invalid_argument("psd1d: rows and columns can be pooled only on a square grid with "
-                                "dx = dy; got " + std::to_string(ny) + " x " + std::to_string(nx));
+  if (options.direction == PsdDirection::kBoth && nx != ny) {
+    throw std::invalid_argument("psd1d: rows and columns can be pooled only on a square grid, got " +
+                                std::to_string(ny) + " x " + std::to_string(nx));
   }
   const Eigen::Index n = rows ? nx : ny;
-  const double spacing = rows ? surface.dx_m : surface.dy_m;
-  if (n < 2) {
-    throw std::invalid_argument("psd1d: need at least 2 samples per line, got " +
-                                std::to_string(n));
+  if (n < 2 || (rows ? ny : nx) < 1) {
+    throw std::invalid_argument("psd1d: need at least 2 samples per line and 1 line, got " +
+                                std::to_string(ny) + " x " + std::to_string(nx));
   }
-  const Eigen::VectorXd w = windowValues(options.window, n);
-  const Eigen::Index half = n / 2 + 1;
-  Eigen::VectorXd power = Eigen::VectorXd::Zero(half);
+  window_ = windowValues(options.window, n);
+  if (rows) rows_fft_.emplace(ny, nx);
+  if (cols) columns_fft_.emplace(nx, ny);
+  power_.resize(n / 2 + 1);
+  line_weight_.resize(std::max(nx, ny));
+}
+
+// Adds Σ_lines |Z_k|² into power_ and Σ_lines Σ_valid w² into weight for the rows or the columns
+// of the mean-removed surface, invalid samples 0. Lines are written straight into the batched
+// RowFft's buffer (columns through 32 × 32 tiles, to stay in cache); the power is summed over the
+// spectrum row by row, which is contiguous.
+void Psd1dEngine::accumulate(const Surface& surface, double offset, bool columns, RowFft& fft,
+                             double& weight, Eigen::Index& n_lines) {
+  const Eigen::Index lines = fft.rows();
+  const Eigen::Index n = fft.cols();
+  auto real = fft.realBuffer();
+  const auto& z = surface.height_m;
+  const auto& valid = surface.valid;
+  const Eigen::VectorXd& w = window_;
+  line_weight_.head(lines).setZero();
+  if (!columns) {
+    for (Eigen::Index r = 0; r < lines; ++r) {
+      for (Eigen::Index c = 0; c < n; ++c) {
+        const bool ok = valid(r, c);
+        real(r, c) = ok ? (z(r, c) - offset) * w(c) : 0.0;
+        line_weight_(r) += ok ? w(c) * w(c) : 0.0;
+      }
+    }
+  } else {
+    constexpr Eigen::Index kTile = 32;
+    for (Eigen::Index r0 = 0; r0 < lines; r0 += kTile) {
+      for (Eigen::Index c0 = 0; c0 < n; c0 += kTile) {
+        const Eigen::Index r1 = std::min(r0 + kTile, lines);
+        const Eigen::Index c1 = std::min(c0 + kTile, n);
+        for (Eigen::Index c = c0; c < c1; ++c) {    // surface row c
+          for (Eigen::Index r = r0; r < r1; ++r) {  // surface column r
+            const bool ok = valid(c, r);
+            real(r, c) = ok ? (z(c, r) - offset) * w(c) : 0.0;
+            line_weight_(r) += ok ? w(c) * w(c) : 0.0;
+          }
+        }
+      }
+    }
+  }
+  for (Eigen::Index r = 0; r < lines; ++r) {
+    if (line_weight_(r) > 0.0) ++n_lines;
+    weight += line_weight_(r);
+  }
+  fft.executeForward();
+  const auto spectrum = fft.spectrumBuffer();
+  for (Eigen::Index r = 0; r < lines; ++r) power_.array() += spectrum.row(r).abs2().transpose();
+}
+
+Psd1d Psd1dEngine::compute(const Surface& surface) {
+  if (surface.ny() != ny_ || surface.nx() != nx_ || surface.valid.rows() != ny_ ||
+      surface.valid.cols() != nx_) {
+    throw std::invalid_argument("Psd1dEngine: planned for " + std::to_string(ny_) + " x " +
+                                std::to_string(nx_) + ", got " + std::to_string(surface.ny()) +
+                                " x " + std::to_string(surface.nx()));
+  }
+  if (options_.direction == PsdDirection::kBoth &&
+      std::abs(surface.dx_m - surface.dy_m) > 1e-9 * surface.dx_m) {
+    throw std::invalid_argument("psd1d: rows and columns can be pooled only with dx = dy, got dx " +
+                                std::to_string(surface.dx_m) + " m, dy " +
+                                std::to_string(surface.dy_m) + " m");
+  }
+  const double mean = validMean(surface, "psd1d");
+  const double offset = options_.remove_mean ? mean : 0.0;
+  power_.setZero();
   double weight = 0.0;
   Eigen::Index n_lines = 0;
-  const auto centred = surface.height_m - offset;
-  if (rows) accumulateLines(centred, surface.valid, w, power, weight, n_lines);
-  if (cols) {
-    accumulateLines(centred.transpose(), surface.valid.transpose(), w, power, weight, n_lines);
-  }
+  if (rows_fft_) accumulate(surface, offset, false, *rows_fft_, weight, n_lines);
+  if (columns_fft_) accumulate(surface, offset, true, *columns_fft_, weight, n_lines);
+
+  const double spacing = rows_fft_ ? surface.dx_m : surface.dy_m;
+  const Eigen::Index n = window_.size();
+  const Eigen::Index half = power_.size();
   Psd1d psd;
-  psd.options = options;
+  psd.options = options_;
   psd.n_lines = n_lines;
   psd.df_cpm = 1.0 / (static_cast<double>(n) * spacing);
-  psd.frequency_cpm = Eigen::VectorXd::LinSpaced(half, 0.0, static_cast<double>(half - 1)) * psd.df_cpm;
+  psd.frequency_cpm =
+      Eigen::VectorXd::LinSpaced(half, 0.0, static_cast<double>(half - 1)) * psd.df_cpm;
   // One-sided: double every bin that has a distinct negative-frequency twin.
-  psd.psd_m2m = power * (2.0 * spacing / weight);
+  psd.psd_m2m = power_ * (2.0 * spacing / weight);
   psd.psd_m2m(0) *= 0.5;
   if (n % 2 == 0) psd.psd_m2m(half - 1) *= 0.5;
   return psd;
+}
+
+Psd1d psd1d(const Surface& surface, const PsdOptions& options) {
+  return Psd1dEngine(surface.ny(), surface.nx(), options).compute(surface);
 }
 
 Psd2d psd2d(const Surface& surface, const PsdOptions& options) {

@@ -19,10 +19,12 @@
 // With a mask, gaps multiply the line by the mask: the PSD is convolved with the mask's spectrum
 // (leakage), although Parseval still holds as stated.
 
+#include "metrology/fft.hpp"
 #include "metrology/surface.hpp"
 
 #include <Eigen/Core>
 
+#include <optional>
 #include <string>
 
 namespace smoothsim::metrology {
@@ -85,8 +87,30 @@ struct RadialPsd {
 };
 
 /// Throws std::invalid_argument if the surface has no valid pixel, fewer than 2 samples per line,
-/// or kBoth on a non-square grid.
+/// or kBoth on a non-square grid. One-shot: plans and allocates per call (see Psd1dEngine).
 Psd1d psd1d(const Surface& surface, const PsdOptions& options = {});
+
+/// psd1d for many surfaces of one shape: the FFT plans and the work buffers are made once, so
+/// compute() allocates only its small result (fresh 2048² buffers cost more than the FFT itself
+/// on a machine with slow page faults). Not thread-safe: one engine per thread.
+class Psd1dEngine {
+ public:
+  /// Throws std::invalid_argument on fewer than 2 samples per line or kBoth with nx != ny.
+  Psd1dEngine(Eigen::Index ny, Eigen::Index nx, const PsdOptions& options = {});
+  /// Throws std::invalid_argument on a shape mismatch, no valid pixel, or kBoth with dx != dy.
+  Psd1d compute(const Surface& surface);
+
+ private:
+  void accumulate(const Surface& surface, double offset, bool columns, RowFft& fft,
+                  double& weight, Eigen::Index& n_lines);
+  PsdOptions options_;
+  Eigen::Index ny_, nx_;
+  Eigen::VectorXd window_;
+  std::optional<RowFft> rows_fft_;     ///< ny lines of nx (rows)
+  std::optional<RowFft> columns_fft_;  ///< nx lines of ny (columns)
+  Eigen::VectorXd power_;              ///< Σ_lines |Z_k|²
+  Eigen::VectorXd line_weight_;        ///< Σ_valid w² per line
+};
 /// Throws std::invalid_argument if the surface has no valid pixel.
 Psd2d psd2d(const Surface& surface, const PsdOptions& options = {});
 RadialPsd radialAverage(const Psd2d& psd);
