@@ -8,4 +8,7 @@ namespace smoothsim::cli {
 
 // Commands are added here as their modules land (one line each, in pipeline order).
 
+/// `measure FILE`: PV/rms/PVr/PSD of one surface file (command_measure.cpp).
+void addMeasureCommand(CLI::App& app);
+
 }  // namespace smoothsim::cli

@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   app.fallthrough(false);
 
   // Subcommands are registered here, in pipeline order (see experiments/commands.hpp).
+  smoothsim::cli::addMeasureCommand(app);
 
   try {
     app.parse(argc, argv);

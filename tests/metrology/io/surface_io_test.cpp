@@ -156,8 +156,7 @@ TEST_CASE("MetroPro header formats 1, 2, 3: height = raw*W*S*O/R, R by phase_res
         d.raw[3] = 2147483640;   // invalid code
         d.raw[11] = 2147483647;  // also invalid
         const auto dir = scratchDir("dat_formats");
-        const auto path = dir / ("f" + std::to_string(format) + std::to_string(phase_res) +
-                                       std::to_string(sign) + ".dat");
+        const auto path = dir / fmt::format("f{}{}{}.dat", format, phase_res, sign);
         writeBytes(path, makeDat(d));
         const Surface s = readMetroProDat(path);
         REQUIRE(s.nx() == 5);

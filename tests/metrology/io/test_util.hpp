@@ -18,8 +18,15 @@ inline std::filesystem::path scratchDir(const std::string& name) {
 }
 
 inline std::vector<std::uint8_t> readBytes(const std::filesystem::path& path) {
+  std::vector<std::uint8_t> bytes(std::filesystem::file_size(path));
   std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  return bytes;
+}
+
+inline std::string readText(const std::filesystem::path& path) {
+  const auto bytes = readBytes(path);
+  return std::string(bytes.begin(), bytes.end());
 }
 
 inline void writeBytes(const std::filesystem::path& path, const std::vector<std::uint8_t>& bytes,
