@@ -125,7 +125,8 @@ std::vector<double> readDataset2d(hid_t file, const std::string& name,
   }
   hsize_t dims[2] = {0, 0};
   H5Sget_simple_extent_dims(space.get(), dims, nullptr);
-  if (dims[0] < 1 || dims[1] < 1 || dims[0] > (1U << 20) || dims[1] > (1U << 20)) {
+  if (dims[0] < 1 || dims[1] < 1 || dims[0] > (1U << 20) || dims[1] > (1U << 20) ||
+      dims[0] * dims[1] > (1ULL << 28)) {  // at most 2^28 pixels (2 GiB of doubles)
     fail(path, fmt::format("dataset {} has unsupported shape {} × {}", name, dims[0], dims[1]));
   }
   std::vector<double> values(static_cast<std::size_t>(dims[0] * dims[1]));
