@@ -4,7 +4,7 @@ namespace smoothsim::toolpath {
 
 kinematics::Pose Placement::defaultBaseTPart() {
   kinematics::Pose base_T_part = kinematics::Pose::Identity();
-  base_T_part.translation() = Eigen::Vector3d(1.2, 0.0, 0.2);
+  base_T_part.translation() = Eigen::Vector3d(1.2, 0.0, 0.6);
   return base_T_part;
 }
 

@@ -10,19 +10,25 @@
 namespace smoothsim::toolpath {
 
 /// Part and tool placement. Defaults: a part lying on a workbench in front of a TX200, well inside
-/// its reach (2.194 m) and the paper's 1400 × 2000 × 900 mm calibration workspace, surface up
-/// (optical axis vertical), tool pointing down.
+/// its reach (2.194 m) and inside the 1400 × 2000 × 900 mm workspace box where the robot is
+/// calibrated (calibration/scenario.hpp: x 0.3–1.7 m, y ±1 m, z 0.2–1.1 m in the base frame),
+/// surface up (optical axis vertical), tool pointing down.
 struct Placement {
   /// The part frame in the robot base frame [m]. Default: vertex 1.2 m in front of axis 1, on the
-  /// base's x axis, 0.2 m above the base plane; part axes parallel to the base axes.
+  /// base's x axis, 0.6 m above the base plane; part axes parallel to the base axes. There the
+  /// TX200 reaches every dwell point of Exp I–III (Φ up to 150 mm + overrun) tool-down with the
+  /// wrist well away from its singularity (J5 ≈ 25–80°) and on one wrist branch; closer to the
+  /// robot (x ≈ 1.0 m, z ≈ 0.4 m) J5 passes near 0 and the nearest IK solution flips the wrist.
   kinematics::Pose base_T_part = defaultBaseTPart();
   /// The smoothing tool on the flange [m]: origin at the pad's contact point, z along the tool
   /// axis. Default: a spindle head 0.25 m long on the flange axis (tool z = flange z).
   kinematics::Pose flange_T_tool = defaultFlangeTTool();
-  /// true (default): tool x along the feed direction of each line (the tool spins 180° about its
-  /// axis between serpentine lines, in the overrun). false: tool x along the feed of even lines on
-  /// every line, so the wrist does not turn at line ends (the pad is axisymmetric either way).
-  bool tool_x_along_feed = true;
+  /// false (default): tool x along the line direction of the pass (+u, the feed of even lines) on
+  /// every line, so the wrist does not turn 180° at the end of each serpentine line (the pad is
+  /// axisymmetric, a path program would not spin the head). true: tool x along each point's own
+  /// feed direction; J6 then turns by π at every line end and, when that would pass its ±270°
+  /// limit, the nearest IK solution becomes the flipped wrist (different errors line to line).
+  bool tool_x_along_feed = false;
 
   static kinematics::Pose defaultBaseTPart();
   static kinematics::Pose defaultFlangeTTool();
@@ -33,7 +39,7 @@ struct Placement {
 kinematics::Pose worldTPart(const kinematics::RobotModel& controller, const Placement& placement);
 
 /// The tool pose the path asks for at `point`, in the part frame: origin at the contact point,
-/// z = −normal (into the surface), x = feed direction (or the even-line feed, see Placement),
+/// z = −normal (into the surface), x = the line direction (Placement::tool_x_along_feed),
 /// y = z × x.
 kinematics::Pose partTTool(const DwellPoint& point, const Placement& placement);
 

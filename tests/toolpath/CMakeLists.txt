@@ -1,3 +1,3 @@
 smoothsim_test(NAME toolpath_test
-  SOURCES asphere_test.cpp raster_test.cpp
+  SOURCES asphere_test.cpp raster_test.cpp execution_test.cpp
   DEPS smoothsim::toolpath)
