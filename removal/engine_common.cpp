@@ -5,9 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <map>
 #include <numbers>
-#include <numeric>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -56,8 +54,6 @@ Prepared prepareDwells(const SimulationOptions& options, const toolpath::Path& p
                        std::span<const toolpath::PathError> errors, const Canvas& canvas) {
   const Tool& tool = options.tool;
   const double k_w = tool.winklerStiffness();
-  const double quantum = options.engine.feed_direction_quantum_deg;
-  const long n_keys = std::lround(360.0 / quantum);
   const double feed = path.feed_m_per_s;
   if (!(std::isfinite(feed) && feed >= 0.0)) {
     throw std::invalid_argument(
@@ -65,7 +61,8 @@ Prepared prepareDwells(const SimulationOptions& options, const toolpath::Path& p
   }
   Prepared out;
   out.dwells.reserve(path.points.size());
-  std::map<long, int> kernel_of_key;
+  // One kernel: the speed is averaged over the feed direction (PadKernel).
+  out.kernels.push_back(makePadKernel(tool, feed, canvas.dx, canvas.dy));
   for (std::size_t i = 0; i < path.points.size(); ++i) {
     const toolpath::DwellPoint& p = path.points[i];
     if (!(std::isfinite(p.dwell_s) && p.dwell_s >= 0.0)) {
@@ -94,20 +91,8 @@ Prepared prepareDwells(const SimulationOptions& options, const toolpath::Path& p
       d.gradient_Pa_per_m = k_w * (e.tilt_along_rad * t_xy - e.tilt_across_rad * a_xy);
       if (d.gradient_Pa_per_m.squaredNorm() > 0) out.any_tilt = true;
     }
-    long key = 0;
-    if (feed > 0.0) {
-      const double angle_deg = std::atan2(t.y(), t.x()) * 180.0 / std::numbers::pi;
-      key = ((std::lround(angle_deg / quantum) % n_keys) + n_keys) % n_keys;
-    }
-    auto [it, inserted] = kernel_of_key.try_emplace(key, static_cast<int>(out.kernels.size()));
-    if (inserted) {
-      const double a = static_cast<double>(key) * quantum * std::numbers::pi / 180.0;
-      out.kernels.push_back(makePadKernel(tool, feed * Eigen::Vector2d(std::cos(a), std::sin(a)),
-                                          canvas.dx, canvas.dy));
-    }
-    d.kernel = it->second;
-    d.on_canvas = footprintOnCanvas(out.kernels[static_cast<std::size_t>(d.kernel)], d.centre_px,
-                                    canvas);
+    d.kernel = 0;
+    d.on_canvas = footprintOnCanvas(out.kernels.front(), d.centre_px, canvas);
     out.dwells.push_back(d);
   }
   return out;
@@ -156,7 +141,7 @@ bool footprintOnCanvas(const PadKernel& k, const Eigen::Vector2d& centre_px, con
 
 ContactOutcome removeExact(const PadKernel& k, const PreparedDwell& d, const Grid& h_u,
                            const Canvas& canvas, double k_w, double k_p, Grid& removal,
-                           Grid* surface) {
+                           Grid* surface, ExactScratch& scratch) {
   ContactOutcome out;
   if (!d.on_canvas || d.force_N <= 0.0 || d.dt_s <= 0.0) return out;
   const auto ix0 = static_cast<Eigen::Index>(std::floor(d.centre_px.x()));
@@ -165,12 +150,8 @@ ContactOutcome removeExact(const PadKernel& k, const PreparedDwell& d, const Gri
   const double fy = d.centre_px.y() - static_cast<double>(iy0);
   const double w[2][2] = {{(1 - fx) * (1 - fy), fx * (1 - fy)}, {(1 - fx) * fy, fx * fy}};
 
-  struct Pixel {
-    Eigen::Index iy, ix;
-    double a, b, hu, rx, ry;
-  };
-  std::vector<Pixel> pixels;
-  pixels.reserve(static_cast<std::size_t>((2 * k.half_x + 2) * (2 * k.half_y + 2)));
+  auto& pixels = scratch.pixels;
+  pixels.clear();
   double sum_a = 0.0, sum_ah = 0.0, sum_ax = 0.0, sum_ay = 0.0;
   for (Eigen::Index iy = iy0 - k.half_y; iy <= iy0 + 1 + k.half_y; ++iy) {
     for (Eigen::Index ix = ix0 - k.half_x; ix <= ix0 + 1 + k.half_x; ++ix) {
@@ -189,7 +170,7 @@ ContactOutcome removeExact(const PadKernel& k, const PreparedDwell& d, const Gri
       if (a <= 0.0) continue;
       const double rx = (static_cast<double>(ix) - d.centre_px.x()) * canvas.dx;
       const double ry = (static_cast<double>(iy) - d.centre_px.y()) * canvas.dy;
-      pixels.push_back({iy, ix, a, b, h_u(iy, ix), rx, ry});
+      pixels.push_back({iy, ix, a, b, h_u(iy, ix), rx, ry, 0.0});
       sum_a += a;
       sum_ah += a * h_u(iy, ix);
       sum_ax += a * rx;
@@ -203,37 +184,37 @@ ContactOutcome removeExact(const PadKernel& k, const PreparedDwell& d, const Gri
   out.nominal_pressure_Pa = p0;
   const double mean_hu = sum_ah / sum_a;
   const double cx_bar = sum_ax / sum_a, cy_bar = sum_ay / sum_a;
-  std::vector<double> q(pixels.size());
   double q_min = p0;
-  for (std::size_t j = 0; j < pixels.size(); ++j) {
-    const Pixel& px = pixels[j];
-    q[j] = p0 + k_w * (px.hu - mean_hu) + d.gradient_Pa_per_m.x() * (px.rx - cx_bar) +
+  for (ExactScratch::Pixel& px : pixels) {
+    px.q = p0 + k_w * (px.hu - mean_hu) + d.gradient_Pa_per_m.x() * (px.rx - cx_bar) +
            d.gradient_Pa_per_m.y() * (px.ry - cy_bar);
-    q_min = std::min(q_min, q[j]);
+    q_min = std::min(q_min, px.q);
   }
   double offset = 0.0;
   if (q_min < 0.0) {
     // Partial contact: the pad approaches rigidly by offset/k_w until Σ a·max(0, q + offset)·dA
-    // = F again (water filling over the pixels sorted by q, highest first).
+    // = F again. f(c) = Σ a·max(0, q + c) − F/dA is convex, piecewise linear and increasing with
+    // f(0) ≥ 0, so Newton from c = 0 decreases monotonically onto the root and stops exactly
+    // once the contact set no longer changes.
     out.partial = true;
-    std::vector<std::size_t> order(q.size());
-    std::iota(order.begin(), order.end(), std::size_t{0});
-    std::sort(order.begin(), order.end(), [&](std::size_t l, std::size_t r) { return q[l] > q[r]; });
     const double target = d.force_N / dA;
-    double s_a = 0.0, s_aq = 0.0;
-    for (std::size_t n = 0; n < order.size(); ++n) {
-      s_a += pixels[order[n]].a;
-      s_aq += pixels[order[n]].a * q[order[n]];
-      offset = (target - s_aq) / s_a;
-      if (n + 1 == order.size() || q[order[n + 1]] + offset <= 0.0) break;
+    for (int iteration = 0; iteration < 100; ++iteration) {
+      double f = -target, slope = 0.0;
+      for (const ExactScratch::Pixel& px : pixels) {
+        if (px.q + offset > 0.0) {
+          f += px.a * (px.q + offset);
+          slope += px.a;
+        }
+      }
+      if (slope <= 0.0 || f <= 1e-14 * target) break;
+      offset -= f / slope;
     }
   }
   const double scale = k_p * d.dt_s;
-  for (std::size_t j = 0; j < pixels.size(); ++j) {
-    const double p = std::max(0.0, q[j] + offset);
-    const double dz = scale * p * pixels[j].b;
-    removal(pixels[j].iy, pixels[j].ix) += dz;
-    if (surface) (*surface)(pixels[j].iy, pixels[j].ix) -= dz;
+  for (const ExactScratch::Pixel& px : pixels) {
+    const double dz = scale * std::max(0.0, px.q + offset) * px.b;
+    removal(px.iy, px.ix) += dz;
+    if (surface) (*surface)(px.iy, px.ix) -= dz;
   }
   return out;
 }
@@ -347,7 +328,6 @@ SimulationResult runPasses(
   st.h = embed(initial_surface, st.canvas);
   st.removal = Grid::Zero(st.canvas.ny, st.canvas.nx);
   st.summary.engine = type;
-  st.summary.kernels = static_cast<long>(st.prepared.kernels.size());
 
   SimulationResult result;
   Grid dwell_canvas = Grid::Zero(st.canvas.ny, st.canvas.nx);

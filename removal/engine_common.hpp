@@ -44,7 +44,7 @@ struct PreparedDwell {
   double dt_s = 0.0;                                    ///< dwell [s]
   double force_N = 0.0;                                 ///< head force [N]
   Eigen::Vector2d gradient_Pa_per_m = Eigen::Vector2d::Zero();  ///< tilt pressure gradient (x, y)
-  int kernel = 0;                                       ///< index into the kernel list
+  int kernel = 0;                                       ///< index into Prepared::kernels
   int pass = 0;
   int line = 0;
   bool on_canvas = true;  ///< false: the pad cannot touch the part
@@ -52,7 +52,7 @@ struct PreparedDwell {
 
 struct Prepared {
   std::vector<PreparedDwell> dwells;
-  std::vector<PadKernel> kernels;  ///< one per rounded feed direction
+  std::vector<PadKernel> kernels;  ///< the pad kernels (one: feed-direction averaged)
   bool any_tilt = false;           ///< some gradient is non-zero
 };
 Prepared prepareDwells(const SimulationOptions& options, const toolpath::Path& path,
@@ -83,12 +83,21 @@ struct ContactOutcome {
 /// Whether the blended footprint of `d` fits in the canvas (else it cannot touch the part).
 bool footprintOnCanvas(const PadKernel& k, const Eigen::Vector2d& centre_px, const Canvas& c);
 
+/// Reused buffers of removeExact (no allocation per dwell point).
+struct ExactScratch {
+  struct Pixel {
+    Eigen::Index iy, ix;
+    double a, b, hu, rx, ry, q;  ///< weight χ, K, h_u, offset from the centre [m], pressure [Pa]
+  };
+  std::vector<Pixel> pixels;
+};
+
 /// Solves the pad pressure of one dwell on the surface whose unfollowed part is h_u and adds the
 /// Preston removal to `removal` (and subtracts it from *surface if non-null). Exact: full
 /// footprint, p ≥ 0 with force balance. Uses the canvas' valid map.
 ContactOutcome removeExact(const PadKernel& k, const PreparedDwell& d, const Grid& h_u,
                            const Canvas& canvas, double k_w, double k_p, Grid& removal,
-                           Grid* surface);
+                           Grid* surface, ExactScratch& scratch);
 
 /// State the pass driver hands to an engine.
 struct EngineState {

@@ -13,6 +13,7 @@ SimulationResult simulateExact(const SimulationOptions& options,
                                const PassCallback& callback) {
   std::unique_ptr<detail::PlateFilter> plate;
   detail::Grid h_u;
+  detail::ExactScratch scratch;
   bool stale = true;  // h_u must be recomputed (the surface changed since)
   auto process_pass = [&](detail::EngineState& st, std::span<const detail::PreparedDwell> dwells) {
     if (!plate) plate = std::make_unique<detail::PlateFilter>(options.tool, st.canvas, false);
@@ -30,7 +31,7 @@ SimulationResult simulateExact(const SimulationOptions& options,
       }
       const detail::ContactOutcome outcome =
           detail::removeExact(st.prepared.kernels[static_cast<std::size_t>(d.kernel)], d, h_u,
-                              st.canvas, k_w, k_p, st.removal, &st.h);
+                              st.canvas, k_w, k_p, st.removal, &st.h, scratch);
       ++st.summary.exact_points;
       if (outcome.contact) stale = true;
       st.record(d, outcome);

@@ -231,7 +231,7 @@ class FftEngine {
     for (const detail::PreparedDwell* d : exact) {
       const detail::ContactOutcome outcome = detail::removeExact(
           st.prepared.kernels[static_cast<std::size_t>(d->kernel)], *d, h_u_, c, k_w, k_p,
-          removal, nullptr);
+          removal, nullptr, scratch_);
       ++st.summary.exact_points;
       st.record(*d, outcome);
     }
@@ -249,6 +249,7 @@ class FftEngine {
   Grid moment_x_, moment_y_;  ///< Σ valid·ρ·χ(· − g)·dA
   Grid h_u_;
   Grid tile_min_;
+  detail::ExactScratch scratch_;
   std::vector<Grid> d_w_, d_t_, d_gx_, d_gy_;
 };
 

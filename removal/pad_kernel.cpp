@@ -4,18 +4,28 @@
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
+#include <vector>
 
 #include <fmt/format.h>
 
 namespace smoothsim::removal {
 
-PadKernel makePadKernel(const Tool& tool, const Eigen::Vector2d& feed_velocity_m_per_s,
-                        double dx_m, double dy_m) {
+PadKernel makePadKernel(const Tool& tool, double feed_speed_m_per_s, double dx_m, double dy_m) {
   const double radius = tool.padRadius();
   if (!(dx_m > 0.0 && dy_m > 0.0 && dx_m <= radius / 4 && dy_m <= radius / 4)) {
     throw std::invalid_argument(fmt::format(
         "makePadKernel: grid spacing {} x {} m must be positive and at most pad radius/4 = {} m",
         dx_m, dy_m, radius / 4));
+  }
+  if (!(feed_speed_m_per_s >= 0.0 && std::isfinite(feed_speed_m_per_s))) {
+    throw std::invalid_argument(
+        fmt::format("makePadKernel: feed speed {} m/s must be finite and >= 0", feed_speed_m_per_s));
+  }
+  constexpr int kFeedDirections = 32;
+  std::vector<Eigen::Vector2d> feeds;
+  for (int a = 0; a < (feed_speed_m_per_s > 0.0 ? kFeedDirections : 1); ++a) {
+    const double angle = 2.0 * std::numbers::pi * a / kFeedDirections;
+    feeds.emplace_back(feed_speed_m_per_s * std::cos(angle), feed_speed_m_per_s * std::sin(angle));
   }
   const double e = tool.orbit_radius_m > 0.0 && tool.orbit_rpm > 0.0 ? tool.orbit_radius_m : 0.0;
   const int phases = e > 0.0 ? 16 : 1;  // even: the averaged χ stays point-symmetric
@@ -30,7 +40,7 @@ PadKernel makePadKernel(const Tool& tool, const Eigen::Vector2d& feed_velocity_m
   k.dx_m = dx_m;
   k.dy_m = dy_m;
   k.reach_m = radius + e + h;
-  k.feed_velocity_m_per_s = feed_velocity_m_per_s;
+  k.feed_speed_m_per_s = feed_speed_m_per_s;
   k.half_x = static_cast<Eigen::Index>(std::ceil(k.reach_m / dx_m)) + 1;
   k.half_y = static_cast<Eigen::Index>(std::ceil(k.reach_m / dy_m)) + 1;
   const Eigen::Index nx = 2 * k.half_x + 1;
@@ -41,8 +51,7 @@ PadKernel makePadKernel(const Tool& tool, const Eigen::Vector2d& feed_velocity_m
     const double phi = 2.0 * std::numbers::pi * ph / phases;
     const Eigen::Vector2d centre = e * Eigen::Vector2d(std::cos(phi), std::sin(phi));
     // Orbit velocity of the pad centre: Ω ẑ × centre.
-    const Eigen::Vector2d v_centre =
-        feed_velocity_m_per_s + orbit_omega * Eigen::Vector2d(-centre.y(), centre.x());
+    const Eigen::Vector2d v_orbit = orbit_omega * Eigen::Vector2d(-centre.y(), centre.x());
     for (Eigen::Index iy = 0; iy < ny; ++iy) {
       for (Eigen::Index ix = 0; ix < nx; ++ix) {
         const Eigen::Vector2d rho(static_cast<double>(ix - k.half_x) * dx_m,
@@ -52,9 +61,12 @@ PadKernel makePadKernel(const Tool& tool, const Eigen::Vector2d& feed_velocity_m
         double chi = std::clamp((radius - r) / h + 0.5, 0.0, 1.0);
         if (chi <= 0.0) continue;
         if (gaussian) chi *= std::exp(-r * r * inv_two_sigma2);
-        const Eigen::Vector2d v = v_centre + omega * Eigen::Vector2d(-rel.y(), rel.x());
+        const Eigen::Vector2d v_pad = v_orbit + omega * Eigen::Vector2d(-rel.y(), rel.x());
+        double speed = 0.0;
+        for (const Eigen::Vector2d& feed : feeds) speed += (v_pad + feed).norm();
+        speed /= static_cast<double>(feeds.size());
         k.weight(iy, ix) += chi / phases;
-        k.speed_weight(iy, ix) += chi * v.norm() / phases;
+        k.speed_weight(iy, ix) += chi * speed / phases;
       }
     }
   }

@@ -17,10 +17,12 @@ namespace smoothsim::removal {
 /// (clamp((R − |ρ|)/h + ½, 0, 1), h = √(dx·dy)); ×exp(−|ρ|²/2σ²) for the Gaussian profile.
 /// Relative speed: the pad material at ρ' = ρ − e·u(φ) from the pad centre moves relative to the
 /// part with v = v_feed + Ω ẑ×(e·u(φ)) + ω ẑ×ρ' (spin ω, orbit radius e and speed Ω).
-/// With an orbit both χ and χ·|v| are averaged over 16 equally spaced orbit phases φ (the orbit
-/// period is short against the dwell, so the material sees the phase average); without an orbit
-/// v = v_feed + ω ẑ×ρ exactly (no averaging is needed: a material point at fixed ρ sees a fixed
-/// pad velocity). The feed makes K asymmetric; the engines keep one kernel per feed direction.
+/// Time averages (documented choice): |v| is averaged over the direction of the feed relative to
+/// the pad (32 directions: over one spindle revolution a material point sees the feed at every
+/// angle to the spin velocity), and, with an orbit, χ and χ·|v| over 16 orbit phases (the orbit
+/// period is short against the dwell). The kernels are then point-symmetric and the same for
+/// every feed direction; the footprint integral ∫K dA, hence the removed volume, is unchanged
+/// by the averaging, only the ±v_feed/(ωρ) left/right asymmetry of a single pass is dropped.
 struct PadKernel {
   metrology::Grid weight;          ///< χ [-]
   metrology::Grid speed_weight;    ///< K = ⟨χ·|v|⟩ [m/s]
@@ -35,13 +37,12 @@ struct PadKernel {
   double area_m2 = 0.0;             ///< Σχ·dx·dy: the discrete pad contact area [m²]
   double mean_speed_m_per_s = 0.0;  ///< v̄ = ΣK/Σχ: footprint-mean relative speed [m/s]
   double reach_m = 0.0;             ///< R + e: the largest |ρ| with χ > 0 (plus the rim pixel)
-  Eigen::Vector2d feed_velocity_m_per_s = Eigen::Vector2d::Zero();
+  double feed_speed_m_per_s = 0.0;
 };
 
-/// Samples the kernels of `tool` (assumed IsValid) at spacing dx, dy [m] for the feed velocity
-/// (x, y) [m/s]. Throws std::invalid_argument if dx or dy is not positive or is coarser than the
-/// pad radius / 4.
-PadKernel makePadKernel(const Tool& tool, const Eigen::Vector2d& feed_velocity_m_per_s,
-                        double dx_m, double dy_m);
+/// Samples the kernels of `tool` (assumed IsValid) at spacing dx, dy [m] for the feed speed
+/// [m/s] (≥ 0). Throws std::invalid_argument if dx or dy is not positive or is coarser than the
+/// pad radius / 4, or the feed speed is negative.
+PadKernel makePadKernel(const Tool& tool, double feed_speed_m_per_s, double dx_m, double dy_m);
 
 }  // namespace smoothsim::removal

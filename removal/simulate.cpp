@@ -23,10 +23,6 @@ bool EngineOptions::IsValid(std::string* error) const {
   if (snapshot_every_passes < 0 || snapshot_every_passes > 1000) {
     return fail(fmt::format("snapshot_every_passes: {} outside [0, 1000]", snapshot_every_passes));
   }
-  if (!(feed_direction_quantum_deg > 0.0 && feed_direction_quantum_deg <= 90.0)) {
-    return fail(fmt::format("feed_direction_quantum_deg: {} outside (0, 90]",
-                            feed_direction_quantum_deg));
-  }
   return true;
 }
 
@@ -50,9 +46,9 @@ bool SimulationOptions::IsValid(std::string* error) const {
 std::string SimulationSummary::BriefReport() const {
   std::string s = fmt::format(
       "removal engine {}: {} ({} passes, {} dwell points, {} slices, {} FFTs, {} exact points, "
-      "{} kernels, {:.3f} s)",
+      "{:.3f} s)",
       engine == EngineType::kFft ? "B (FFT)" : "A (exact)", message, passes.size(), dwell_points,
-      slices, fft_executions, exact_points, kernels, time_s);
+      slices, fft_executions, exact_points, time_s);
   if (!passes.empty()) {
     const PassRecord& last = passes.back();
     s += fmt::format("; final surface rms {:.3f} nm, mean removal {:.3f} nm",

@@ -27,15 +27,13 @@ enum class EngineType {
 struct EngineOptions {
   EngineType type = EngineType::kFft;
   /// Engine B: raster lines per slice (the surface is held fixed within a slice), [1, 10000].
-  /// 4 lines of an 8 mm pitch hold the surface while ~1/5 of a pad's coverage is removed.
-  int lines_per_slice = 4;
+  /// 8 lines of an 8 mm pitch hold the surface for 64 mm of the pass (a Φ40 pad removes ~3 %
+  /// of a ripple per pass with the defaults, so the held surface changes little per slice).
+  int lines_per_slice = 8;
   /// Engine B: at most this many dwell points per slice, [0, 1e9]; 0 = no limit.
   int max_points_per_slice = 0;
   /// Keep a snapshot of the surface every this many passes, [0, 1000]; 0 = final surface only.
   int snapshot_every_passes = 1;
-  /// Feed directions are rounded to this angle [deg], (0, 90], to share kernels (engine B keeps
-  /// one set of kernel spectra per rounded direction; engine A uses the same rounding).
-  double feed_direction_quantum_deg = 1.0;
   /// Plan FFTs with FFTW_MEASURE (slower planning, faster execution).
   bool fft_measure = true;
 
@@ -88,7 +86,6 @@ struct SimulationSummary {
   long slices = 0;            ///< engine B slices (engine A: surface updates)
   long fft_executions = 0;    ///< FFTs executed (forward + inverse)
   long exact_points = 0;      ///< points solved by the exact footprint routine
-  long kernels = 0;           ///< distinct kernels (feed directions) built
   double time_s = 0.0;        ///< wall time of simulate() [s]
   [[nodiscard]] std::string BriefReport() const;
 };

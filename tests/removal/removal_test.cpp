@@ -66,7 +66,7 @@ TEST_CASE("uniform dwell over a flat area removes k_p·p·v̄·t uniformly", "[r
   CHECK(r.pressure.partial_contact_points == 0);
   CHECK(r.pressure.lift_off_points == 0);
   // The footprint-mean speed of the sampled pad is the closed-form (2/3)ωR (feed 2 % of ωR).
-  const PadKernel k = makePadKernel(o.tool, {feed, 0.0}, dx, dx);
+  const PadKernel k = makePadKernel(o.tool, feed, dx, dx);
   CHECK(k.mean_speed_m_per_s == Approx(v).epsilon(1e-3));
   CHECK(k.area_m2 == Approx(o.tool.padArea()).epsilon(1e-4));
 }
@@ -110,7 +110,7 @@ std::pair<double, double> rippleDecayRate(const SimulationOptions& o, double wav
     stl += t[i] * log_a[i];
   }
   const double fitted = -(n * stl - st * sl) / (n * stt - st * st);
-  const PadKernel k = makePadKernel(o.tool, {feed, 0.0}, dx, dx);
+  const PadKernel k = makePadKernel(o.tool, feed, dx, dx);
   const double closed = o.process.preston_m2_per_N * k.mean_speed_m_per_s *
                         o.tool.winklerStiffness() * plateTransfer(o.tool, wavelength);
   return {fitted, closed};
@@ -260,7 +260,8 @@ TEST_CASE("mass balance: removed volume = Σ k_p·F·v̄·dt in full contact", "
   SimulationOptions o;
   o.tool.pad_diameter_m = 10e-3;
   o.tool.spring_stiffness_N_per_m = 200.0;  // F0 = 0.4 N = 5.1 kPa on Φ10
-  o.process.preston_m2_per_N = 5e-13;
+  // Small k_p: the nm-deep bowl the run digs feeds back into the pressure only at ~1e-7.
+  o.process.preston_m2_per_N = 1e-13;
   InitialSurfaceSpec spec;
   spec.part_diameter_m = 40e-3;
   spec.spacing_m = 0.25e-3;
@@ -275,7 +276,7 @@ TEST_CASE("mass balance: removed volume = Σ k_p·F·v̄·dt in full contact", "
   const toolpath::Path path = planarRaster(rs);
   std::vector<toolpath::PathError> errors(path.points.size());
   double expected = 0.0;
-  const PadKernel k = makePadKernel(o.tool, {rs.feed_m_per_s, 0.0}, spec.spacing_m,
+  const PadKernel k = makePadKernel(o.tool, rs.feed_m_per_s, spec.spacing_m,
                                     spec.spacing_m);
   for (std::size_t i = 0; i < errors.size(); ++i) {
     const double s = static_cast<double>(i);
@@ -289,6 +290,7 @@ TEST_CASE("mass balance: removed volume = Σ k_p·F·v̄·dt in full contact", "
     o.engine.type = engine;
     const SimulationResult r = simulate(o, part, path, errors);
     const double volume = r.removal_m.sum() * spec.spacing_m * spec.spacing_m;
+    INFO("engine " << static_cast<int>(engine) << " volume/expected - 1 = " << volume / expected - 1);
     CHECK(volume == Approx(expected).epsilon(1e-6));
     CHECK(r.summary.passes.back().removed_volume_m3 == Approx(volume).epsilon(1e-12));
     CHECK(r.pressure.partial_contact_points == 0);
