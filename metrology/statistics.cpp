@@ -68,17 +68,7 @@ PvrResult pvr(const Surface& surface, const Mask& mask, const UnitDisk& disk) {
   PvrResult result;
   const std::vector<int> terms = allFringeTerms();
   result.fit = fitZernike(surface, mask, disk, terms);
-  const Grid fitted = evaluateZernike(surface, result.fit);
-  double lo = std::numeric_limits<double>::infinity();
-  double hi = -std::numeric_limits<double>::infinity();
-  for (Eigen::Index iy = 0; iy < surface.ny(); ++iy) {
-    for (Eigen::Index ix = 0; ix < surface.nx(); ++ix) {
-      if (!(mask(iy, ix) && surface.valid(iy, ix))) continue;
-      lo = std::min(lo, fitted(iy, ix));
-      hi = std::max(hi, fitted(iy, ix));
-    }
-  }
-  result.fit_pv_m = hi - lo;
+  result.fit_pv_m = result.fit.fit_pv_m;
   result.residual_rms_m = result.fit.residual_rms_m;
   result.pvr_m = result.fit_pv_m + 3.0 * result.residual_rms_m;
   return result;

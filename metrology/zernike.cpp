@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <complex>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -73,21 +74,67 @@ std::vector<Term> makeTerms(std::span<const int> terms) {
   return out;
 }
 
-// Values of `terms` at normalised coordinates (u, v) into out[0..terms.size()).
-inline void evaluateTerms(const std::vector<Term>& terms, double u, double v, double* out) {
-  const double r2 = u * u + v * v;
-  std::array<std::complex<double>, 7> pw;  // (u + iv)^m, m = 0..6
-  pw[0] = 1.0;
-  const std::complex<double> w(u, v);
-  for (std::size_t m = 1; m < pw.size(); ++m) pw[m] = pw[m - 1] * w;
+// Work arrays of the block evaluator (reused across blocks: no allocation per block).
+struct BlockWork {
+  Eigen::ArrayXd r2, p;
+  std::array<Eigen::ArrayXd, 7> re, im;  // Re/Im of (u + iv)^m, m = 0..6
+  explicit BlockWork(Eigen::Index n) : r2(n), p(n) {
+    for (auto& a : re) a.resize(n);
+    for (auto& a : im) a.resize(n);
+  }
+};
+
+// Values of `terms` at the first n points (u, v) into the first n rows of `out` (one column per
+// term, column-major so that each column is contiguous and the loops vectorise).
+void evaluateBlock(const std::vector<Term>& terms, const Eigen::ArrayXd& u,
+                   const Eigen::ArrayXd& v, Eigen::Index n, BlockWork& w, Eigen::MatrixXd& out) {
+  int max_m = 0;
+  for (const Term& t : terms) max_m = std::max(max_m, t.abs_m);
+  w.r2.head(n) = u.head(n).square() + v.head(n).square();
+  w.re[0].head(n).setOnes();
+  w.im[0].head(n).setZero();
+  for (int m = 1; m <= max_m; ++m) {
+    const auto k = static_cast<std::size_t>(m);
+    w.re[k].head(n) = w.re[k - 1].head(n) * u.head(n) - w.im[k - 1].head(n) * v.head(n);
+    w.im[k].head(n) = w.re[k - 1].head(n) * v.head(n) + w.im[k - 1].head(n) * u.head(n);
+  }
   for (std::size_t k = 0; k < terms.size(); ++k) {
     const Term& t = terms[k];
-    double p = t.poly[static_cast<std::size_t>(t.degree)];
-    for (int d = t.degree - 1; d >= 0; --d) p = p * r2 + t.poly[static_cast<std::size_t>(d)];
-    const std::complex<double> a = pw[static_cast<std::size_t>(t.abs_m)];
-    out[k] = p * (t.m >= 0 ? a.real() : a.imag());
+    w.p.head(n).setConstant(t.poly[static_cast<std::size_t>(t.degree)]);
+    for (int d = t.degree - 1; d >= 0; --d) {
+      w.p.head(n) = w.p.head(n) * w.r2.head(n) + t.poly[static_cast<std::size_t>(d)];
+    }
+    const auto am = static_cast<std::size_t>(t.abs_m);
+    out.col(static_cast<Eigen::Index>(k)).head(n) =
+        (w.p.head(n) * (t.m >= 0 ? w.re[am] : w.im[am]).head(n)).matrix();
   }
 }
+
+// Calls fn(n) for consecutive blocks of at most kBlock used pixels (mask AND valid), with the
+// normalised coordinates in u, v and the heights in z.
+template <typename Fn>
+void forEachPixelBlock(const Surface& surface, const Mask& mask, const UnitDisk& disk,
+                       Eigen::ArrayXd& u, Eigen::ArrayXd& v, Eigen::ArrayXd& z, Fn&& fn) {
+  const Eigen::Index block = u.size();
+  const double inv_r = 1.0 / disk.radius_m;
+  Eigen::Index filled = 0;
+  for (Eigen::Index iy = 0; iy < surface.ny(); ++iy) {
+    const double vy = (surface.y(iy) - disk.centre_m.y()) * inv_r;
+    for (Eigen::Index ix = 0; ix < surface.nx(); ++ix) {
+      if (!(mask(iy, ix) && surface.valid(iy, ix))) continue;
+      u(filled) = (surface.x(ix) - disk.centre_m.x()) * inv_r;
+      v(filled) = vy;
+      z(filled) = surface.height_m(iy, ix);
+      if (++filled == block) {
+        fn(filled);
+        filled = 0;
+      }
+    }
+  }
+  if (filled > 0) fn(filled);
+}
+
+constexpr Eigen::Index kBlock = 1024;
 
 void checkTerms(std::span<const int> terms, const char* where) {
   std::array<bool, kFringeTermCount + 1> seen{};
@@ -117,9 +164,12 @@ ZernikeOrder fringeOrder(int j) { return orderOf(j); }
 
 double fringeZernike(int j, double rho, double theta_rad) {
   const std::vector<Term> t{makeTerm(j)};
-  double value = 0.0;
-  evaluateTerms(t, rho * std::cos(theta_rad), rho * std::sin(theta_rad), &value);
-  return value;
+  const Eigen::ArrayXd u = Eigen::ArrayXd::Constant(1, rho * std::cos(theta_rad));
+  const Eigen::ArrayXd v = Eigen::ArrayXd::Constant(1, rho * std::sin(theta_rad));
+  BlockWork work(1);
+  Eigen::MatrixXd value(1, 1);
+  evaluateBlock(t, u, v, 1, work, value);
+  return value(0, 0);
 }
 
 Eigen::MatrixXd fringeZernikeBasis(const UnitDisk& disk, std::span<const double> x_m,
@@ -133,16 +183,16 @@ Eigen::MatrixXd fringeZernikeBasis(const UnitDisk& disk, std::span<const double>
     throw std::invalid_argument("fringeZernikeBasis: max_term " + std::to_string(max_term) +
                                 " out of range, expected 1..37");
   }
-  std::vector<int> indices(static_cast<std::size_t>(max_term));
-  for (int j = 1; j <= max_term; ++j) indices[static_cast<std::size_t>(j - 1)] = j;
-  const std::vector<Term> terms = makeTerms(indices);
-  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> values(
-      static_cast<Eigen::Index>(x_m.size()), max_term);
-  const double inv_r = 1.0 / disk.radius_m;
-  for (std::size_t i = 0; i < x_m.size(); ++i) {
-    evaluateTerms(terms, (x_m[i] - disk.centre_m.x()) * inv_r, (y_m[i] - disk.centre_m.y()) * inv_r,
-                  values.row(static_cast<Eigen::Index>(i)).data());
-  }
+  std::vector<int> indices = allFringeTerms();
+  indices.resize(static_cast<std::size_t>(max_term));
+  const auto n = static_cast<Eigen::Index>(x_m.size());
+  const Eigen::ArrayXd u =
+      (Eigen::Map<const Eigen::ArrayXd>(x_m.data(), n) - disk.centre_m.x()) / disk.radius_m;
+  const Eigen::ArrayXd v =
+      (Eigen::Map<const Eigen::ArrayXd>(y_m.data(), n) - disk.centre_m.y()) / disk.radius_m;
+  BlockWork work(n);
+  Eigen::MatrixXd values(n, max_term);
+  evaluateBlock(makeTerms(indices), u, v, n, work, values);
   return values;
 }
 
@@ -163,35 +213,22 @@ ZernikeFit fitZernike(const Surface& surface, const Mask& mask, const UnitDisk& 
   fit.coefficients_m = Eigen::VectorXd::Zero(nt);
   if (nt == 0) return fit;
   const std::vector<Term> t = makeTerms(terms);
-  const double inv_r = 1.0 / disk.radius_m;
 
-  // Normal equations G c = b accumulated over blocks of pixels: the basis block (nt × kBlock,
-  // column per pixel) feeds a symmetric rank-k update, which Eigen runs as a blocked GEMM.
-  constexpr Eigen::Index kBlock = 2048;
-  Eigen::MatrixXd basis(nt, kBlock);
-  Eigen::VectorXd z(kBlock);
+  // Normal equations G c = b accumulated over blocks of pixels: the basis block (pixels × terms)
+  // feeds a symmetric rank-k update, which Eigen runs as a blocked GEMM; no pixels × terms matrix
+  // of the whole surface is ever stored.
+  Eigen::ArrayXd u(kBlock), v(kBlock), z(kBlock);
+  BlockWork work(kBlock);
+  Eigen::MatrixXd basis(kBlock, nt);
   Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(nt, nt);
   Eigen::VectorXd rhs = Eigen::VectorXd::Zero(nt);
-  Eigen::Index filled = 0;
-  auto flush = [&]() {
-    if (filled == 0) return;
-    const auto b = basis.leftCols(filled);
-    gram.selfadjointView<Eigen::Lower>().rankUpdate(b);
-    rhs.noalias() += b * z.head(filled);
-    filled = 0;
-  };
-  for (Eigen::Index iy = 0; iy < surface.ny(); ++iy) {
-    const double v = (surface.y(iy) - disk.centre_m.y()) * inv_r;
-    for (Eigen::Index ix = 0; ix < surface.nx(); ++ix) {
-      if (!(mask(iy, ix) && surface.valid(iy, ix))) continue;
-      const double u = (surface.x(ix) - disk.centre_m.x()) * inv_r;
-      evaluateTerms(t, u, v, basis.col(filled).data());
-      z(filled) = surface.height_m(iy, ix);
-      ++fit.n_used;
-      if (++filled == kBlock) flush();
-    }
-  }
-  flush();
+  forEachPixelBlock(surface, mask, disk, u, v, z, [&](Eigen::Index n) {
+    evaluateBlock(t, u, v, n, work, basis);
+    const auto b = basis.topRows(n);
+    gram.selfadjointView<Eigen::Lower>().rankUpdate(b.transpose());
+    rhs.noalias() += b.transpose() * z.head(n).matrix();
+    fit.n_used += n;
+  });
   if (fit.n_used < nt) {
     throw std::invalid_argument("fitZernike: " + std::to_string(fit.n_used) +
                                 " usable pixels for " + std::to_string(nt) + " terms");
@@ -203,26 +240,28 @@ ZernikeFit fitZernike(const Surface& surface, const Mask& mask, const UnitDisk& 
   fit.coefficients_m = cod.solve(rhs);
   fit.rank = cod.rank();
 
-  // Residual (second pass, no storage of the design matrix).
-  std::vector<double> values(static_cast<std::size_t>(nt));
-  double mean = 0.0;  // Welford: stable when piston is not among the terms
+  // Second pass: residual std (Welford, stable when piston is not fitted) and the fit's PV.
+  Eigen::VectorXd fitted(kBlock);
+  double mean = 0.0;
   double m2 = 0.0;
   double count = 0.0;
-  for (Eigen::Index iy = 0; iy < surface.ny(); ++iy) {
-    const double v = (surface.y(iy) - disk.centre_m.y()) * inv_r;
-    for (Eigen::Index ix = 0; ix < surface.nx(); ++ix) {
-      if (!(mask(iy, ix) && surface.valid(iy, ix))) continue;
-      const double u = (surface.x(ix) - disk.centre_m.x()) * inv_r;
-      evaluateTerms(t, u, v, values.data());
-      const double r = surface.height_m(iy, ix) -
-                       Eigen::Map<const Eigen::VectorXd>(values.data(), nt).dot(fit.coefficients_m);
+  double lo = std::numeric_limits<double>::infinity();
+  double hi = -std::numeric_limits<double>::infinity();
+  forEachPixelBlock(surface, mask, disk, u, v, z, [&](Eigen::Index n) {
+    evaluateBlock(t, u, v, n, work, basis);
+    fitted.head(n).noalias() = basis.topRows(n) * fit.coefficients_m;
+    lo = std::min(lo, fitted.head(n).minCoeff());
+    hi = std::max(hi, fitted.head(n).maxCoeff());
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const double r = z(i) - fitted(i);
       count += 1.0;
       const double delta = r - mean;
       mean += delta / count;
       m2 += delta * (r - mean);
     }
-  }
+  });
   fit.residual_rms_m = std::sqrt(m2 / count);
+  fit.fit_pv_m = hi - lo;
   return fit;
 }
 
@@ -237,16 +276,16 @@ Grid evaluateZernike(const Surface& geometry, const UnitDisk& disk, std::span<co
   const std::vector<Term> t = makeTerms(terms);
   Grid out = Grid::Zero(geometry.ny(), geometry.nx());
   if (terms.empty()) return out;
-  std::vector<double> values(terms.size());
+  const Eigen::Index nx = geometry.nx();
   const double inv_r = 1.0 / disk.radius_m;
-  const auto nt = static_cast<Eigen::Index>(terms.size());
+  Eigen::ArrayXd u(nx), v(nx);
+  for (Eigen::Index ix = 0; ix < nx; ++ix) u(ix) = (geometry.x(ix) - disk.centre_m.x()) * inv_r;
+  BlockWork work(nx);
+  Eigen::MatrixXd basis(nx, static_cast<Eigen::Index>(terms.size()));
   for (Eigen::Index iy = 0; iy < geometry.ny(); ++iy) {
-    const double v = (geometry.y(iy) - disk.centre_m.y()) * inv_r;
-    for (Eigen::Index ix = 0; ix < geometry.nx(); ++ix) {
-      const double u = (geometry.x(ix) - disk.centre_m.x()) * inv_r;
-      evaluateTerms(t, u, v, values.data());
-      out(iy, ix) = Eigen::Map<const Eigen::VectorXd>(values.data(), nt).dot(coefficients_m);
-    }
+    v.setConstant((geometry.y(iy) - disk.centre_m.y()) * inv_r);
+    evaluateBlock(t, u, v, nx, work, basis);
+    out.row(iy) = (basis * coefficients_m).transpose().array();
   }
   return out;
 }

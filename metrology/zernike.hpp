@@ -52,6 +52,7 @@ struct ZernikeFit {
   Eigen::Index n_used = 0;         ///< pixels in the fit
   Eigen::Index rank = 0;           ///< numerical rank of the normal matrix (< terms.size(): ill-posed)
   double residual_rms_m = 0.0;     ///< std about the mean of (z − fit) over the fitted pixels [m]
+  double fit_pv_m = 0.0;           ///< max − min of the fitted polynomial over the fitted pixels [m]
 };
 
 /// Least-squares fit of the Fringe terms `terms` (each in [1, 37], no duplicates) to
