@@ -12,6 +12,7 @@
 #include <benchmark/benchmark.h>
 
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -45,6 +46,13 @@ double seconds(std::chrono::steady_clock::time_point a, std::chrono::steady_cloc
   return std::chrono::duration<double>(b - a).count();
 }
 
+// CPU time of this thread [s]: robust when other jobs share the two cores.
+double threadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
 // The floor: FFTW r2c + c2r of 2048 × 2048 through the plan's own buffers (no copies).
 void BM_FftwForwardInverse2048(benchmark::State& state) {
   mt::Fft2d fft(kN, kN, /*measure=*/true);
@@ -74,25 +82,35 @@ void BM_BandpassStatsPsd2048(benchmark::State& state) {
   benchmark::DoNotOptimize(psd_engine.compute(filtered).psd_m2m.data());
   double pipeline_s = 0.0;
   double floor_s = 0.0;
+  double pipeline_cpu_s = 0.0;
+  double floor_cpu_s = 0.0;
   for (auto _ : state) {
     floor_fft.realBuffer() = map.height_m;
     const auto t0 = std::chrono::steady_clock::now();
+    const double c0 = threadCpuSeconds();
     floor_fft.executeForward();
     floor_fft.executeInverse();
     const auto t1 = std::chrono::steady_clock::now();
+    const double c1 = threadCpuSeconds();
     filter.apply(map, filtered);
     const mt::Statistics st = mt::statistics(filtered, aperture);
     const mt::Psd1d psd = psd_engine.compute(filtered);
     const auto t2 = std::chrono::steady_clock::now();
+    const double c2 = threadCpuSeconds();
     benchmark::DoNotOptimize(st.rms_m);
     benchmark::DoNotOptimize(psd.psd_m2m.data());
     floor_s += seconds(t0, t1);
     pipeline_s += seconds(t1, t2);
+    floor_cpu_s += c1 - c0;
+    pipeline_cpu_s += c2 - c1;
     state.SetIterationTime(seconds(t1, t2));
   }
   const auto n = static_cast<double>(state.iterations());
   state.counters["floor_ms"] = 1e3 * floor_s / n;
   state.counters["ratio"] = pipeline_s / floor_s;
+  state.counters["cpu_ms"] = 1e3 * pipeline_cpu_s / n;
+  state.counters["floor_cpu_ms"] = 1e3 * floor_cpu_s / n;
+  state.counters["cpu_ratio"] = pipeline_cpu_s / floor_cpu_s;
 }
 BENCHMARK(BM_BandpassStatsPsd2048)->Unit(benchmark::kMillisecond)->UseManualTime()->MinTime(2.0);
 
@@ -100,6 +118,7 @@ BENCHMARK(BM_BandpassStatsPsd2048)->Unit(benchmark::kMillisecond)->UseManualTime
 void BM_Bandpass2048(benchmark::State& state) {
   mt::BandpassFilter filter(kN, kN, kDx, kDx, mt::BandpassOptions{}, true);
   mt::Surface filtered;
+  filter.apply(testMap(), filtered);  // warm-up (first touch of the buffers)
   for (auto _ : state) {
     filter.apply(testMap(), filtered);
     benchmark::DoNotOptimize(filtered.height_m.data());
@@ -115,6 +134,7 @@ BENCHMARK(BM_Statistics2048)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_Psd1dRows2048(benchmark::State& state) {
   mt::Psd1dEngine engine(kN, kN);
+  benchmark::DoNotOptimize(engine.compute(testMap()).psd_m2m.data());  // warm-up
   for (auto _ : state) benchmark::DoNotOptimize(engine.compute(testMap()).psd_m2m.data());
 }
 BENCHMARK(BM_Psd1dRows2048)->Unit(benchmark::kMillisecond)->UseRealTime();
