@@ -13,8 +13,8 @@
 //     Edges are inclusive with a relative tolerance of 1e-9, so an exact 1 mm or 10 mm bin is kept.
 //  4. Inverse FFT, crop back to ny × nx, restore the input mask: output heights at invalid pixels
 //     are 0 and output.valid = input.valid.
-// A sine whose wavelength is an FFT bin of the (padded) grid is therefore kept exactly or removed
-// to rounding error (~1e-12 relative).
+// Without padding, a sine whose wavelength is an FFT bin of the grid is therefore kept exactly or
+// removed to rounding error (~1e-12 relative).
 
 #include "metrology/fft.hpp"
 #include "metrology/surface.hpp"

@@ -111,6 +111,7 @@ class Psd1dEngine {
   Eigen::VectorXd power_;              ///< Σ_lines |Z_k|²
   Eigen::VectorXd line_weight_;        ///< Σ_valid w² per line
 };
+
 /// Throws std::invalid_argument if the surface has no valid pixel.
 Psd2d psd2d(const Surface& surface, const PsdOptions& options = {});
 RadialPsd radialAverage(const Psd2d& psd);

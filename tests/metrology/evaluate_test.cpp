@@ -57,7 +57,8 @@ TEST_CASE("evaluate: remove piston/tilt/power, band-pass 1-10 mm, statistics in 
   CHECK(e.conventions.filter.find("1 mm to 10 mm") != std::string::npos);
   CHECK(e.conventions.rms.find("standard deviation about the mean") != std::string::npos);
   CHECK(e.conventions.aperture.find("80 %") != std::string::npos);
-  CHECK(!e.conventions.pvr.empty());
+  CHECK(e.conventions.pvr.find("37-term Fringe Zernike") != std::string::npos);
+  CHECK(e.conventions.psd.find("detrended (unfiltered)") != std::string::npos);
 
   // Without the filter both ripples are left: the statistics are those of the ripples alone
   // over the same pixels (the form is removed exactly; the ripples barely project on Z1..Z4).

@@ -227,6 +227,27 @@ TEST_CASE("radial average of an isotropic ring and band-limited rms of an annulu
   CHECK(bandLimitedRms(p2, 19.5 * df, 20.5 * df) == Approx(a / std::sqrt(2.0)).epsilon(1e-12));
 }
 
+TEST_CASE("Psd1dEngine reused over surfaces equals the one-shot psd1d", "[psd]") {
+  PsdOptions o;
+  o.window = Window::kWelch;
+  o.direction = PsdDirection::kBoth;
+  Psd1dEngine engine(40, 40, o);
+  for (std::uint64_t seed : {1, 2, 3}) {
+    Surface s = randomSurface(40, 40, 1e-4, 1e-4, 1e-9, 2e-9, seed);
+    s.valid = circularMask(s, {0.0, 0.0}, 1.5e-3 + 0.3e-3 * static_cast<double>(seed));
+    const Psd1d a = engine.compute(s);
+    const Psd1d b = psd1d(s, o);
+    CHECK((a.psd_m2m.array() == b.psd_m2m.array()).all());
+    CHECK(a.n_lines == b.n_lines);
+    CHECK(a.n_lines < 80);  // lines outside the disk have no valid sample
+  }
+  CHECK_THROWS_WITH(engine.compute(makeCenteredSurface(41, 40, 1e-4, 1e-4)),
+                    Catch::Contains("planned for 40 x 40"));
+  CHECK_THROWS_AS(engine.compute(makeCenteredSurface(40, 40, 1e-4, 2e-4)), std::invalid_argument);
+  CHECK(o.describe().find("one-sided") != std::string::npos);
+  CHECK(o.describe(true).find("two-sided") != std::string::npos);
+}
+
 TEST_CASE("psd: invalid input is rejected with the reason", "[psd]") {
   Surface s = makeCenteredSurface(8, 6, 1e-4, 1e-4);
   PsdOptions both;

@@ -44,6 +44,21 @@ TEST_CASE("Fringe polynomials match their closed forms", "[zernike]") {
       CHECK(fringeZernike(37, rho, th) == Approx(z37).margin(1e-11));
     }
   }
+  // The basis matrix agrees with the single-point evaluation (disk off the origin).
+  const UnitDisk disk{{1e-3, -2e-3}, 5e-3};
+  const std::vector<double> x = {1e-3, 3e-3, -2.5e-3, 6e-3};
+  const std::vector<double> y = {-2e-3, 0.0, -4e-3, -2e-3};
+  const Eigen::MatrixXd basis = fringeZernikeBasis(disk, x, y);
+  REQUIRE(basis.rows() == 4);
+  REQUIRE(basis.cols() == 37);
+  for (Eigen::Index i = 0; i < 4; ++i) {
+    const double dx = x[static_cast<std::size_t>(i)] - 1e-3;
+    const double dy = y[static_cast<std::size_t>(i)] + 2e-3;
+    for (int j = 1; j <= 37; ++j) {
+      CHECK(basis(i, j - 1) ==
+            Approx(fringeZernike(j, std::hypot(dx, dy) / 5e-3, std::atan2(dy, dx))).margin(1e-12));
+    }
+  }
   // Every term reaches ±1 on the rim: R_n^m(1) = 1.
   for (int j = 1; j <= 37; ++j) {
     const ZernikeOrder o = fringeOrder(j);
