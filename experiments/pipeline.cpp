@@ -1,0 +1,377 @@
+#include "experiments/pipeline.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <type_traits>
+#include <variant>
+
+#include <unistd.h>
+
+#include <fmt/format.h>
+#include <toml++/toml.h>
+
+#include "calibration/identifier.hpp"
+#include "calibration/problem.hpp"
+#include "calibration/scenario.hpp"
+#include "removal/initial_surface.hpp"
+#include "toolpath/placement.hpp"
+#include "toolpath/raster.hpp"
+
+namespace smoothsim::cli {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double secondsSince(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+/// Typed access to one section of the experiment config; remembers which keys were read so
+/// unknown keys are errors (with their line).
+class Section {
+ public:
+  Section(const std::string& file, const std::string& name, const toml::table* table)
+      : file_(file), name_(name), table_(table) {}
+
+  std::string at(const std::string& key) const {
+    const toml::node* n = table_ ? table_->get(key) : nullptr;
+    return fmt::format("{}: key '{}.{}'{}", file_, name_, key,
+                       n ? fmt::format(" (line {})", n->source().begin.line) : "");
+  }
+  template <typename T>
+  std::optional<T> get(const std::string& key) {
+    read_.insert(key);
+    const toml::node* n = table_ ? table_->get(key) : nullptr;
+    if (!n) return std::nullopt;
+    if constexpr (std::is_same_v<T, double>) {
+      if (!n->is_number()) throw std::invalid_argument(at(key) + ": expected a number");
+      const double v = *n->value<double>();
+      if (!std::isfinite(v)) throw std::invalid_argument(at(key) + ": must be finite");
+      return v;
+    } else if constexpr (std::is_same_v<T, long>) {
+      if (!n->is_integer()) throw std::invalid_argument(at(key) + ": expected an integer");
+      return static_cast<long>(*n->value<int64_t>());
+    } else {
+      if (!n->is_string()) throw std::invalid_argument(at(key) + ": expected a string");
+      return *n->value<std::string>();
+    }
+  }
+  double number(const std::string& key, double fallback, double lo, double hi) {
+    const double v = get<double>(key).value_or(fallback);
+    if (!(v >= lo && v <= hi)) {
+      throw std::invalid_argument(at(key) + fmt::format(": {} outside [{}, {}]", v, lo, hi));
+    }
+    return v;
+  }
+  long integer(const std::string& key, long fallback, long lo, long hi) {
+    const long v = get<long>(key).value_or(fallback);
+    if (v < lo || v > hi) {
+      throw std::invalid_argument(at(key) + fmt::format(": {} outside [{}, {}]", v, lo, hi));
+    }
+    return v;
+  }
+  void rejectUnknown() const {
+    if (!table_) return;
+    for (auto&& [k, node] : *table_) {
+      if (!read_.count(std::string(k.str()))) {
+        throw std::invalid_argument(fmt::format("{}: key '{}.{}' (line {}): unknown key", file_,
+                                                name_, k.str(), node.source().begin.line));
+      }
+    }
+  }
+
+ private:
+  std::string file_, name_;
+  const toml::table* table_;
+  std::set<std::string> read_;
+};
+
+/// The removal sections, handed to simulate's parser through a file of their own (it reads
+/// files); the copy is deleted afterwards. Its line numbers refer to that copy, so the error
+/// message says which file the keys came from.
+SimulateConfig parseRemovalSections(const std::string& path, const toml::table& root) {
+  toml::table removal;
+  for (const char* section : {"surface", "tool", "process", "engine"}) {
+    if (const toml::table* t = root.get_as<toml::table>(section)) removal.insert(section, *t);
+  }
+  const auto tmp = std::filesystem::temp_directory_path() /
+                   fmt::format("smoothsim_removal_{}_{}.toml", ::getpid(),
+                               std::filesystem::path(path).stem().string());
+  {
+    std::ofstream out(tmp);
+    if (!out) throw std::runtime_error(fmt::format("cannot write {}", tmp.string()));
+    out << removal << "\n";
+  }
+  try {
+    SimulateConfig c = parseSimulateConfig(tmp.string());
+    std::filesystem::remove(tmp);
+    return c;
+  } catch (const std::exception& e) {
+    std::filesystem::remove(tmp);
+    throw std::invalid_argument(fmt::format(
+        "{}: in the removal sections [surface]/[tool]/[process]/[engine]: {}", path, e.what()));
+  }
+}
+
+std::optional<double> paperValue(Section& s, const std::string& key) {
+  return s.get<double>(key);
+}
+
+}  // namespace
+
+ExperimentConfig loadExperimentConfig(const std::string& path) {
+  toml::table root;
+  try {
+    root = toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    throw std::runtime_error(fmt::format("{}: line {}: {}", path, e.source().begin.line,
+                                         e.description()));
+  }
+  static const std::set<std::string> kSections{"experiment", "calibration", "metrology", "quick",
+                                               "fit",        "group",       "surface",   "tool",
+                                               "process",    "engine"};
+  for (auto&& [k, node] : root) {
+    if (!kSections.count(std::string(k.str()))) {
+      throw std::invalid_argument(fmt::format(
+          "{}: '{}' (line {}) is not a known section (experiment, calibration, metrology, quick, "
+          "fit, group, surface, tool, process, engine)",
+          path, k.str(), node.source().begin.line));
+    }
+  }
+  ExperimentConfig c;
+  c.path = path;
+  auto table = [&](const char* name) { return root.get_as<toml::table>(name); };
+
+  Section exp(path, "experiment", table("experiment"));
+  c.id = exp.get<std::string>("id").value_or("");
+  if (c.id != "I" && c.id != "II" && c.id != "III") {
+    throw std::invalid_argument(exp.at("id") + ": expected \"I\", \"II\" or \"III\"");
+  }
+  c.title = exp.get<std::string>("title").value_or("Experiment " + c.id);
+  c.asphere = toolpath::experimentAsphere(exp.get<std::string>("asphere").value_or(c.id));
+  if (auto sense = exp.get<std::string>("surface_sense")) {
+    if (*sense == "concave") c.asphere.sense = toolpath::SurfaceSense::kConcave;
+    else if (*sense == "convex") c.asphere.sense = toolpath::SurfaceSense::kConvex;
+    else throw std::invalid_argument(exp.at("surface_sense") + ": expected concave or convex");
+  }
+  exp.rejectUnknown();
+
+  Section cal(path, "calibration", table("calibration"));
+  c.scenario = cal.get<std::string>("scenario").value_or(c.scenario);
+  c.scenario_seed = static_cast<std::uint64_t>(cal.integer("seed", 20230919, 0, 1L << 62));
+  c.calibration_poses = static_cast<int>(cal.integer("poses", c.calibration_poses, 20, 100000));
+  c.train_fraction = cal.number("train_fraction", c.train_fraction, 0.1, 0.95);
+  cal.rejectUnknown();
+
+  Section met(path, "metrology", table("metrology"));
+  c.aperture_fraction = met.number("aperture_fraction", c.aperture_fraction, 0.05, 1.0);
+  c.band_min_mm = met.number("band_min_mm", c.band_min_mm, 0.01, 1000);
+  c.band_max_mm = met.number("band_max_mm", c.band_max_mm, c.band_min_mm, 1e6);
+  c.cross_section_angle_deg = met.number("cross_section_angle_deg", 0.0, -360, 360);
+  met.rejectUnknown();
+
+  Section quick(path, "quick", table("quick"));
+  c.quick_spacing_mm = quick.number("spacing_mm", c.quick_spacing_mm, 0.05, 5);
+  c.quick_passes = static_cast<int>(quick.integer("passes", c.quick_passes, 1, 1000));
+  c.quick_step_mm = quick.number("step_mm", c.quick_step_mm, 0.05, 10);
+  c.quick_calibration_poses =
+      static_cast<int>(quick.integer("calibration_poses", c.quick_calibration_poses, 20, 100000));
+  quick.rejectUnknown();
+
+  if (const toml::table* fit = table("fit")) {
+    for (auto&& [k, node] : *fit) {
+      std::ostringstream v;
+      if (const auto* text = node.as_string()) v << text->get();
+      else node.visit([&](const auto& x) { v << x; });
+      c.fit[std::string(k.str())] = v.str();
+    }
+  }
+
+  const toml::array* groups = root.get_as<toml::array>("group");
+  if (!groups || groups->empty()) {
+    throw std::invalid_argument(path + ": no [[group]] entries (need at least BC)");
+  }
+  const std::vector<std::string> methods = calibration::methodNames();
+  for (std::size_t i = 0; i < groups->size(); ++i) {
+    const toml::table* t = groups->get(i)->as_table();
+    Section g(path, fmt::format("group[{}]", i), t);
+    GroupConfig gc;
+    gc.name = g.get<std::string>("name").value_or("");
+    if (gc.name.empty()) throw std::invalid_argument(g.at("name") + ": missing group name");
+    gc.method = g.get<std::string>("method").value_or("none");
+    if (gc.method != "none" &&
+        std::find(methods.begin(), methods.end(), gc.method) == methods.end()) {
+      throw std::invalid_argument(g.at("method") + ": '" + gc.method +
+                                  "' is not none or an identifier (LM, ILM, IPSO, GA-MSAA, "
+                                  "EKF-QIBAS, CILM)");
+    }
+    gc.surface_seed = static_cast<std::uint64_t>(g.integer("surface_seed", 1 + long(i), 0, 1L << 62));
+    gc.paper.initial_pv_nm = paperValue(g, "paper_initial_pv_nm");
+    gc.paper.initial_rms_nm = paperValue(g, "paper_initial_rms_nm");
+    gc.paper.final_pv_nm = paperValue(g, "paper_final_pv_nm");
+    gc.paper.final_rms_nm = paperValue(g, "paper_final_rms_nm");
+    gc.paper.cross_pv_nm = paperValue(g, "paper_cross_pv_nm");
+    gc.paper.cross_rms_nm = paperValue(g, "paper_cross_rms_nm");
+    g.rejectUnknown();
+    c.groups.push_back(gc);
+  }
+  if (c.groups.front().method != "none") {
+    throw std::invalid_argument(path + ": the first [[group]] must be BC (method = \"none\")");
+  }
+  c.removal = parseRemovalSections(path, root);
+  const double part_d = c.removal.surface.part_diameter_m;
+  if (std::abs(part_d - c.asphere.aperture_diameter_m) > 1e-9) {
+    throw std::invalid_argument(fmt::format(
+        "{}: surface.part_diameter_mm = {} differs from the asphere's aperture {} mm", path,
+        part_d * 1e3, c.asphere.aperture_diameter_m * 1e3));
+  }
+  return c;
+}
+
+ExperimentConfig effectiveConfig(const ExperimentConfig& config, const RunOptions& options) {
+  ExperimentConfig c = config;
+  if (options.quick) {
+    c.removal.surface.spacing_m = c.quick_spacing_mm * 1e-3;
+    c.removal.options.process.passes = c.quick_passes;
+    c.removal.options.process.step_m = c.quick_step_mm * 1e-3;
+    c.calibration_poses = c.quick_calibration_poses;
+    c.removal.options.engine.fft_measure = false;  // planning would dominate a small run
+  }
+  if (options.seed) {
+    c.scenario_seed = *options.seed;
+    for (std::size_t i = 0; i < c.groups.size(); ++i) c.groups[i].surface_seed = *options.seed + 1 + i;
+  }
+  return c;
+}
+
+ExperimentResult runExperiment(const ExperimentConfig& input, const RunOptions& run,
+                               const ProgressFn& progress) {
+  const auto t0 = Clock::now();
+  auto say = [&](const std::string& s) {
+    if (progress) progress(s);
+  };
+  ExperimentResult out;
+  out.config = effectiveConfig(input, run);
+  const ExperimentConfig& c = out.config;
+  out.scenario_seed = c.scenario_seed;
+
+  // Calibration scenario: the true robot and one protocol case of tracker measurements.
+  say(fmt::format("Experiment {}: calibration scenario {} ({} poses)", c.id, c.scenario,
+                  c.calibration_poses));
+  calibration::ScenarioOptions so;
+  so.name = c.scenario;
+  so.seed = c.scenario_seed;
+  so.num_poses = c.calibration_poses;
+  const calibration::PaperScenario scenario = calibration::makeScenario(so);
+  const auto n_train = static_cast<std::ptrdiff_t>(std::lround(c.train_fraction * c.calibration_poses));
+  const calibration::MeasurementSet train(scenario.measurements.begin(),
+                                          scenario.measurements.begin() + n_train);
+  const calibration::MeasurementSet test(scenario.measurements.begin() + n_train,
+                                         scenario.measurements.end());
+  const calibration::CalibrationProblem problem(scenario.trackerNominal(), train, test);
+  out.calibration_bc_rmse_m = problem.testRmse(Eigen::VectorXd::Zero(problem.numParameters()));
+
+  // Robot and tool: the controller (nominal), the true robot; both carry the smoothing tool.
+  const toolpath::Placement placement;
+  const kinematics::RobotModel controller =
+      toolpath::mountTool(scenario.nominal, scenario.flange_T_smr, placement.flange_T_tool);
+  kinematics::PerturbedRobot truth = scenario.truth;
+  truth.geometric =
+      toolpath::mountTool(scenario.truth.geometric, scenario.flange_T_smr, placement.flange_T_tool);
+
+  // The path over the asphere (raster values from [process]).
+  const removal::Process& proc = c.removal.options.process;
+  toolpath::RasterOptions ro;
+  ro.pitch_m = proc.pitch_m;
+  ro.step_m = proc.step_m;
+  ro.feed_m_per_s = proc.feed_m_per_s;
+  ro.overrun_m = proc.overrun_m;
+  ro.passes = proc.passes;
+  ro.pass_rotation_rad = c.removal.rotate_passes ? std::numbers::pi / 2 : 0.0;
+  const toolpath::Path path = toolpath::rasterPath(c.asphere, ro);
+
+  // Metrology settings (the paper's: piston/tilt removed, 1–10 mm brick-wall, aperture fraction).
+  metrology::EvaluateOptions eo;
+  eo.remove_terms = {1, 2, 3};
+  metrology::BandpassOptions bp;
+  bp.low_wavelength_m = c.band_min_mm * 1e-3;
+  bp.high_wavelength_m = c.band_max_mm * 1e-3;
+  eo.bandpass = bp;
+  eo.aperture = metrology::ApertureSpec::fraction(c.aperture_fraction);
+  eo.compute_pvr = false;
+  eo.psd_source = metrology::PsdSource::kEvaluated;
+  const double angle = c.cross_section_angle_deg * std::numbers::pi / 180.0;
+  auto cross = [&](const metrology::Evaluation& e) {
+    const auto [a, b] = metrology::lineThrough(e.aperture.centre_m, angle, e.aperture.outer_diameter_m);
+    return metrology::profile(e.evaluated, e.aperture.mask, a, b);
+  };
+
+  for (std::size_t gi = 0; gi < c.groups.size(); ++gi) {
+    const auto tg = Clock::now();
+    GroupResult g;
+    g.config = c.groups[gi];
+    const std::string tag = fmt::format("Experiment {} group {} ({}/{})", c.id, g.config.name,
+                                        gi + 1, c.groups.size());
+    // Identified model of the group's method, expressed in the world frame.
+    std::optional<kinematics::RobotModel> identified;
+    if (g.config.method == "none") {
+      g.calibration_test_rmse_m = out.calibration_bc_rmse_m;
+    } else {
+      say(tag + ": identifying with " + g.config.method);
+      calibration::IdentifierOptions io = calibration::defaultOptions(g.config.method);
+      std::visit([&](auto& o) { o.common.seed = c.scenario_seed + gi; }, io);
+      Eigen::VectorXd x = Eigen::VectorXd::Zero(problem.numParameters());
+      const calibration::Summary s = calibration::solve(io, problem, &x);
+      g.calibration_test_rmse_m = s.final_test_rmse_m;
+      g.calibration_summary = s.BriefReport();
+      kinematics::RobotModel m = problem.identifiedModel(x);
+      m.world_T_base = scenario.world_T_tracker * m.world_T_base;  // tracker frame → world
+      identified = toolpath::mountTool(m, scenario.flange_T_smr, placement.flange_T_tool);
+    }
+    say(tag + fmt::format(": executing {} dwell points{}", path.points.size(),
+                          identified ? " (compensated)" : " (before compensation)"));
+    const toolpath::Execution exec =
+        identified ? toolpath::executeCompensatedPath(path, placement, controller, *identified, truth)
+                   : toolpath::executePath(path, placement, controller, truth);
+    g.execution = exec.summary;
+    g.path_errors = toolpath::pathErrorStatistics(path, exec);
+    g.errors.resize(exec.points.size());
+    for (std::size_t i = 0; i < exec.points.size(); ++i) {
+      if (exec.points[i].ok()) g.errors[i] = exec.points[i].error;
+    }
+
+    // Removal on this group's own part.
+    removal::InitialSurfaceSpec spec = c.removal.surface;
+    spec.background.seed = g.config.surface_seed;
+    g.initial = removal::makeInitialSurface(spec);
+    const int passes = proc.passes;
+    const removal::SimulationResult r = removal::simulate(
+        c.removal.options, g.initial, path, g.errors,
+        [&](const removal::PassRecord& rec, const metrology::Surface&) {
+          say(tag + fmt::format(": removal pass {}/{} (rms {:.1f} nm)", rec.pass + 1, passes,
+                                rec.surface_rms_m * 1e9));
+          return true;
+        });
+    g.final_surface = r.final_surface;
+    g.removal = r.summary;
+    g.pressure = r.pressure;
+
+    say(tag + ": metrology");
+    g.initial_eval = metrology::evaluate(g.initial, eo);
+    g.final_eval = metrology::evaluate(g.final_surface, eo);
+    g.initial_cross = cross(g.initial_eval);
+    g.final_cross = cross(g.final_eval);
+    g.time_s = secondsSince(tg);
+    out.groups.push_back(std::move(g));
+  }
+  out.time_s = secondsSince(t0);
+  return out;
+}
+
+}  // namespace smoothsim::cli
