@@ -16,5 +16,13 @@ foreach(module IN ITEMS kinematics metrology metrology_io calibration calibratio
   endif()
 endforeach()
 
+# `toolpath` (command_toolpath.cpp) writes toolpath.h5 with the HDF5 C API and draws the Fig 9
+# maps with OpenCV.
+if(NOT TARGET PkgConfig::HDF5)
+  pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET GLOBAL hdf5)
+endif()
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+target_link_libraries(smoothsim_cli PRIVATE PkgConfig::HDF5 ${OpenCV_LIBS})
+
 add_executable(smoothsim main.cpp)
 target_link_libraries(smoothsim PRIVATE smoothsim_cli smoothsim_warnings)

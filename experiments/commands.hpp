@@ -11,4 +11,8 @@ namespace smoothsim::cli {
 /// `measure FILE`: PV/rms/PVr/PSD of one surface file (command_measure.cpp).
 void addMeasureCommand(CLI::App& app);
 
+/// `toolpath`: an experiment's raster path run through the simulated TX200, before and after
+/// compensation; HDF5, Fig 7-9 PNGs, statistics (command_toolpath.cpp).
+void addToolpathCommand(CLI::App& app);
+
 }  // namespace smoothsim::cli

@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
 
   // Subcommands are registered here, in pipeline order (see experiments/commands.hpp).
   smoothsim::cli::addMeasureCommand(app);
+  smoothsim::cli::addToolpathCommand(app);
 
   try {
     app.parse(argc, argv);
