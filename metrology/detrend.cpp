@@ -1,5 +1,7 @@
 #include "metrology/detrend.hpp"
 
+#include "metrology/aperture.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cctype>
@@ -99,17 +101,7 @@ std::string fringeTermNames(std::span<const int> terms) {
 
 UnitDisk validPixelDisk(const Surface& surface) {
   UnitDisk disk;
-  Eigen::Index n = 0;
-  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
-  for (Eigen::Index iy = 0; iy < surface.ny(); ++iy) {
-    for (Eigen::Index ix = 0; ix < surface.nx(); ++ix) {
-      if (!surface.valid(iy, ix)) continue;
-      sum += Eigen::Vector2d(surface.x(ix), surface.y(iy));
-      ++n;
-    }
-  }
-  if (n == 0) throw std::invalid_argument("validPixelDisk: the surface has no valid pixel");
-  disk.centre_m = sum / static_cast<double>(n);
+  disk.centre_m = validCentroid(surface);  // throws if no pixel is valid
   double r2 = 0.0;
   for (Eigen::Index iy = 0; iy < surface.ny(); ++iy) {
     for (Eigen::Index ix = 0; ix < surface.nx(); ++ix) {
@@ -126,10 +118,8 @@ DetrendResult detrend(const Surface& surface, std::span<const int> terms,
                       const std::optional<UnitDisk>& disk) {
   DetrendResult result;
   result.surface = surface;
-  result.surface.height_m = (surface.valid).select(surface.height_m, 0.0);
   if (terms.empty()) {
-    result.fit.terms.clear();
-    result.fit.coefficients_m.resize(0);
+    result.surface.height_m = surface.valid.select(surface.height_m, 0.0);
     return result;
   }
   const UnitDisk d = disk ? *disk : validPixelDisk(surface);
