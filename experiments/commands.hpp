@@ -8,6 +8,10 @@ namespace smoothsim::cli {
 
 // Commands are added here as their modules land (one line each, in pipeline order).
 
+/// `fk` / `ik`: forward and inverse kinematics of a preset robot (command_kinematics.cpp).
+void addFkCommand(CLI::App& app);
+void addIkCommand(CLI::App& app);
+
 /// `measure FILE`: PV/rms/PVr/PSD of one surface file (command_measure.cpp).
 void addMeasureCommand(CLI::App& app);
 

@@ -23,6 +23,8 @@ int main(int argc, char** argv) {
   app.fallthrough(false);
 
   // Subcommands are registered here, in pipeline order (see experiments/commands.hpp).
+  smoothsim::cli::addFkCommand(app);
+  smoothsim::cli::addIkCommand(app);
   smoothsim::cli::addMeasureCommand(app);
   smoothsim::cli::addToolpathCommand(app);
 
