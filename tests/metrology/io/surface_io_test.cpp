@@ -15,7 +15,9 @@
 
 #include <fmt/format.h>
 
+#include "metrology/detrend.hpp"
 #include "metrology/io/surface_io.hpp"
+#include "metrology/statistics.hpp"
 #include "tests/metrology/io/test_util.hpp"
 
 namespace {
@@ -26,33 +28,6 @@ using namespace smoothsim::metrology::io::test;
 
 const std::filesystem::path kSample = std::filesystem::path(SMOOTHSIM_TEST_DATA_DIR) /
                                       "sample_metropro.dat";
-
-/// Plain mean/std/PV over the valid pixels (the reference of the fixture test: piston removal
-/// changes neither the std about the mean nor PV, so these are the "piston removed" values).
-struct Plain {
-  double mean = 0, rms = 0, pv = 0;
-  Eigen::Index n = 0;
-};
-Plain plainStatistics(const Surface& s) {
-  Plain p;
-  double lo = INFINITY, hi = -INFINITY, sum = 0;
-  for (Eigen::Index iy = 0; iy < s.ny(); ++iy)
-    for (Eigen::Index ix = 0; ix < s.nx(); ++ix)
-      if (s.valid(iy, ix)) {
-        sum += s.height_m(iy, ix);
-        lo = std::min(lo, s.height_m(iy, ix));
-        hi = std::max(hi, s.height_m(iy, ix));
-        ++p.n;
-      }
-  p.mean = sum / static_cast<double>(p.n);
-  double ss = 0;
-  for (Eigen::Index iy = 0; iy < s.ny(); ++iy)
-    for (Eigen::Index ix = 0; ix < s.nx(); ++ix)
-      if (s.valid(iy, ix)) ss += (s.height_m(iy, ix) - p.mean) * (s.height_m(iy, ix) - p.mean);
-  p.rms = std::sqrt(ss / static_cast<double>(p.n));
-  p.pv = hi - lo;
-  return p;
-}
 
 /// One std::runtime_error line naming the file, containing `what`.
 void checkOneLineError(const std::string& message, const std::filesystem::path& path,
@@ -136,10 +111,13 @@ TEST_CASE("MetroPro fixture: 425 x 432 px (nx = cn_width = 425 columns, ny = cn_
 
 TEST_CASE("MetroPro fixture: valid rms 4.45914094e-8 m and PV 3.30700173e-7 m, piston removed "
           "(Gwyddion 2.62, 1e-6 relative)") {
-  const Plain p = plainStatistics(readMetroProDat(kSample));
-  CHECK(p.n == 425 * 432 - 47241);
-  CHECK(p.rms == Approx(4.45914094e-8).epsilon(1e-6));
-  CHECK(p.pv == Approx(3.30700173e-7).epsilon(1e-6));
+  const std::vector<int> piston = {1};
+  const DetrendResult d = detrend(readMetroProDat(kSample), piston);
+  const Statistics st = statistics(d.surface);
+  CHECK(st.n_valid == 425 * 432 - 47241);
+  CHECK(std::abs(st.mean_m) < 1e-15);
+  CHECK(st.rms_m == Approx(4.45914094e-8).epsilon(1e-6));
+  CHECK(st.pv_m == Approx(3.30700173e-7).epsilon(1e-6));
 }
 
 TEST_CASE("MetroPro header formats 1, 2, 3: height = raw*W*S*O/R, R by phase_res, sign, invalid "
