@@ -19,4 +19,7 @@ void addMeasureCommand(CLI::App& app);
 /// compensation; HDF5, Fig 7-9 PNGs, statistics (command_toolpath.cpp).
 void addToolpathCommand(CLI::App& app);
 
+/// `experiment calibration`: the paper's identification comparison (command_experiment_calibration.cpp).
+void addExperimentCalibrationCommand(CLI::App& experiment);
+
 }  // namespace smoothsim::cli

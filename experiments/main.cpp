@@ -28,6 +28,12 @@ int main(int argc, char** argv) {
   smoothsim::cli::addMeasureCommand(app);
   smoothsim::cli::addToolpathCommand(app);
 
+  // `experiment <name>`: the paper's experiments (calibration comparison, Experiments I-III).
+  auto* experiment = app.add_subcommand(
+      "experiment", "Reproduce the paper's experiments (calibration comparison, Experiments I-III)");
+  experiment->require_subcommand(1);
+  smoothsim::cli::addExperimentCalibrationCommand(*experiment);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
