@@ -53,32 +53,36 @@ kin::JointVector jointsFromDeg(const std::string& text, const char* option) {
   return q;
 }
 
+/// x with rounding noise (|x| < 5e-11) shown as 0, so tables print 0.0000, not -0.0000.
+double clean(double x) { return std::abs(x) < 5e-11 ? 0.0 : x; }
+
 void addJoints(json& j, const kin::JointVector& q) {
-  for (int i = 0; i < kin::kNumJoints; ++i) j[fmt::format("q{}_deg", i + 1)] = q[i] / kDeg;
+  for (int i = 0; i < kin::kNumJoints; ++i) j[fmt::format("q{}_deg", i + 1)] = clean(q[i] / kDeg);
 }
 
 void addPose(json& j, const kin::Pose& pose) {
   const Eigen::Vector3d p = pose.translation() * 1e3;
   const Eigen::Vector3d e = eulerZyx(pose.linear()) / kDeg;
-  j["x_mm"] = p.x();
-  j["y_mm"] = p.y();
-  j["z_mm"] = p.z();
-  j["rx_deg"] = e.x();
-  j["ry_deg"] = e.y();
-  j["rz_deg"] = e.z();
+  j["x_mm"] = clean(p.x());
+  j["y_mm"] = clean(p.y());
+  j["z_mm"] = clean(p.z());
+  j["rx_deg"] = clean(e.x());
+  j["ry_deg"] = clean(e.y());
+  j["rz_deg"] = clean(e.z());
 }
 
 std::string jointsRow(const kin::JointVector& q) {
   std::string row;
-  for (int i = 0; i < kin::kNumJoints; ++i) row += fmt::format(" {:>9.4f}", q[i] / kDeg);
+  for (int i = 0; i < kin::kNumJoints; ++i) row += fmt::format(" {:>9.4f}", clean(q[i] / kDeg));
   return row;
 }
 
 std::string poseLine(const kin::Pose& pose) {
   const Eigen::Vector3d p = pose.translation() * 1e3;
   const Eigen::Vector3d e = eulerZyx(pose.linear()) / kDeg;
-  return fmt::format("x {:.4f}  y {:.4f}  z {:.4f} mm   rx {:.4f}  ry {:.4f}  rz {:.4f} deg", p.x(),
-                     p.y(), p.z(), e.x(), e.y(), e.z());
+  return fmt::format("x {:.4f}  y {:.4f}  z {:.4f} mm   rx {:.4f}  ry {:.4f}  rz {:.4f} deg",
+                     clean(p.x()), clean(p.y()), clean(p.z()), clean(e.x()), clean(e.y()),
+                     clean(e.z()));
 }
 
 /// Names of the joints outside their limits, e.g. "q3 (limits -140..145 deg)".
@@ -132,7 +136,7 @@ void runFk(const FkSettings& s) {
     printJson(j);
     return;
   }
-  std::printf("%s forward kinematics   (%s)\n\n", model.name.c_str(), kConvention);
+  std::printf("%s forward kinematics\n%s\n\n", model.name.c_str(), kConvention);
   std::printf("joints [deg]  %s\n", jointsRow(q).c_str());
   std::printf("tool pose     %s\n", poseLine(fk.world_T_tool).c_str());
   std::printf("limits        %s\n\n",
@@ -142,8 +146,8 @@ void runFk(const FkSettings& s) {
   for (std::size_t i = 0; i < frames.size(); ++i) {
     const Eigen::Vector3d o = frames[i].translation() * 1e3;
     const Eigen::Vector3d z = frames[i].linear().col(2);
-    std::printf("%-5zu %10.4f  %10.4f  %10.4f    (%+.4f, %+.4f, %+.4f)\n", i, o.x(), o.y(), o.z(),
-                z.x(), z.y(), z.z());
+    std::printf("%-5zu %10.4f  %10.4f  %10.4f    (%+.4f, %+.4f, %+.4f)\n", i, clean(o.x()),
+                clean(o.y()), clean(o.z()), clean(z.x()), clean(z.y()), clean(z.z()));
   }
 }
 
@@ -185,7 +189,7 @@ void runIk(const IkSettings& s) {
     }
     printJson(j);
   } else {
-    std::printf("%s inverse kinematics   (%s)\n\n", model.name.c_str(), kConvention);
+    std::printf("%s inverse kinematics\n%s\n\n", model.name.c_str(), kConvention);
     std::printf("target        %s\n", poseLine(target).c_str());
     std::printf("reference     %s  deg\n", jointsRow(reference).c_str());
     std::printf("status        %s%s%s\n", statusName(r.status), r.message.empty() ? "" : ": ",
