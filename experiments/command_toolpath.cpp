@@ -502,9 +502,8 @@ std::vector<std::string> defaultGroups(const std::string& experiment) {
 }
 
 void run(const Args& a) {
-  const tp::Asphere probe = tp::experimentAsphere(a.experiment);  // validates the name
-  const std::string experiment = probe.name.substr(4);            // "exp_I" → "I"
-  tp::Asphere part = probe;
+  const std::string& experiment = a.experiment;  // I, II or III (checked by CLI11)
+  tp::Asphere part = tp::experimentAsphere(experiment);
   if (a.convex) part.sense = tp::SurfaceSense::kConvex;
 
   std::vector<std::string> groups = a.groups.empty() ? defaultGroups(experiment) : a.groups;
@@ -681,7 +680,8 @@ void addToolpathCommand(CLI::App& parent) {
       "models (paper §4.1, Fig 7-9). Writes toolpath.h5, fig7_*/fig8_*/fig9_* PNGs and "
       "toolpath.json to --out; prints error statistics over the clear aperture.");
   cmd->add_option("--experiment", args->experiment, "Experiment: I, II or III (asphere preset)")
-      ->required();
+      ->required()
+      ->check(CLI::IsMember({"I", "II", "III"}));
   cmd->add_option("--group", args->groups,
                   "Groups to run (repeatable): bc (before compensation, always run), lm, m1 (ILM), "
                   "m2 (IPSO), m3 (GA-MSAA), m4 (EKF-QIBAS), m5 (CILM), truth (compensation with "
