@@ -7,6 +7,11 @@
 //                    comment each) were tuned so that over the workspace box the uncompensated RMSE
 //                    is ≈ 0.98 mm and the best geometric (DH) calibration leaves ≈ 0.33 mm: the
 //                    part DH cannot absorb is the compliance and gear error, plus the noise.
+//                    Default seed: BC 0.96 mm over the 1500 poses, LM test RMSE 0.32 mm over the
+//                    10 protocol cases. The magnitudes are fixed, the draws are not: other seeds
+//                    give BC 1.3–2.1 mm and LM 0.36–0.65 mm (seeds 1–4), since the sign pattern of
+//                    24 random DH errors and gear phases dominates the sum. The regime (and the
+//                    scenario test) holds for the default seed.
 //   "geometric_only" the same geometric errors restricted to the identifiable parameterisation
 //                    of the default mask (the exactly redundant Δd2 and Δθ6 are zero, see
 //                    problem.hpp), no non-geometric effects, no noise: a known answer for tests.
