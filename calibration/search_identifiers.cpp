@@ -3,7 +3,6 @@
 #include "calibration/random.hpp"
 #include "calibration/solver_support.hpp"
 
-#include <Eigen/Cholesky>
 #include <Eigen/LU>
 
 #include <algorithm>

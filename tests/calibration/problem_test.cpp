@@ -52,7 +52,7 @@ TEST_CASE("problem: analytic Jacobian matches central differences at x ≠ 0", "
   }
 }
 
-TEST_CASE("problem: paper sign G* = G − x; residual is zero at the true errors",
+TEST_CASE("problem: paper sign G* = G − x, residual zero at the true errors",
           "[calibration][problem]") {
   const PaperScenario s = smallScenario("geometric_only", 60);
   const CalibrationProblem p(s.trackerNominal(), s.measurements, {});
