@@ -24,5 +24,9 @@ endif()
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 target_link_libraries(smoothsim_cli PRIVATE PkgConfig::HDF5 ${OpenCV_LIBS})
 
+# `experiment run`: the Experiments I-III pipeline, summary and report helpers (the config reader
+# reuses simulate's TOML parser, simulate_config.cpp, and needs toml++).
+target_sources(smoothsim_cli PRIVATE pipeline.cpp summary.cpp report.cpp)
+
 add_executable(smoothsim main.cpp)
 target_link_libraries(smoothsim PRIVATE smoothsim_cli smoothsim_warnings)

@@ -22,4 +22,10 @@ void addToolpathCommand(CLI::App& app);
 /// `experiment calibration`: the paper's identification comparison (command_experiment_calibration.cpp).
 void addExperimentCalibrationCommand(CLI::App& experiment);
 
+/// `experiment run I|II|III|all`: smoothing Experiments I-III end to end (command_experiment_run.cpp).
+void addExperimentRunCommand(CLI::App& experiment);
+
+/// `check --baseline B --run S`: regression check of two summary.json (command_check.cpp).
+void addCheckCommand(CLI::App& app);
+
 }  // namespace smoothsim::cli

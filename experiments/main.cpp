@@ -27,12 +27,14 @@ int main(int argc, char** argv) {
   smoothsim::cli::addIkCommand(app);
   smoothsim::cli::addMeasureCommand(app);
   smoothsim::cli::addToolpathCommand(app);
+  smoothsim::cli::addCheckCommand(app);
 
   // `experiment <name>`: the paper's experiments (calibration comparison, Experiments I-III).
   auto* experiment = app.add_subcommand(
       "experiment", "Reproduce the paper's experiments (calibration comparison, Experiments I-III)");
   experiment->require_subcommand(1);
   smoothsim::cli::addExperimentCalibrationCommand(*experiment);
+  smoothsim::cli::addExperimentRunCommand(*experiment);
 
   try {
     app.parse(argc, argv);

@@ -1,11 +1,11 @@
 #include "experiments/report.hpp"
+#include "experiments/summary.hpp"
 
 #include <hdf5.h>
 
 #include <cmath>
 #include <cstdint>
 #include <fstream>
-#include <iterator>
 #include <map>
 #include <sstream>
 #include <stdexcept>
@@ -123,8 +123,10 @@ void writePsd(H5File& h5, const std::string& g, const metrology::Evaluation& e) 
 }
 
 std::string readText(const std::string& path) {
-  std::ifstream in(path);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
 }
 
 // --- HTML -----------------------------------------------------------------------------------------
@@ -189,7 +191,7 @@ void writeExperimentsH5(const std::vector<ExperimentResult>& results, const json
                         const fs::path& path) {
   H5File h5(path);
   h5.attr("/", "git_revision", std::string(kGitRevision));
-  h5.attr("/", "fidelity", summary.value("fidelity", ""));
+  h5.attr("/", "fidelity", textOr(summary, "fidelity"));
   h5.attr("/", "summary_json", summary.dump());
   h5.attr("/", "units", std::string("SI: heights m, lengths m, PSD m²·m, frequency cycles/m"));
   for (std::size_t e = 0; e < results.size(); ++e) {
@@ -250,7 +252,7 @@ fs::path writeReport(const std::vector<ExperimentResult>& results, const json& s
        ".paper{color:#555}</style></head><body>\n";
   h << "<h1>smoothsim — the paper's smoothing Experiments I–III</h1>\n";
   h << fmt::format("<p>git {}; fidelity <b>{}</b>. {}</p>\n", kGitRevision,
-                   summary.value("fidelity", ""),
+                   textOr(summary, "fidelity"),
                    escape(summary["conventions"]["statistics"].get<std::string>()));
   h << "<p>Each value is ours; the paper's (Opt. Express 31(19) 30359) is in grey where it "
        "gives it. BC is the baseline; the compensated groups are predictions of the model. "

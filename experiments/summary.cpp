@@ -154,6 +154,11 @@ std::string summaryTable(const json& summary) {
 
 namespace smoothsim::cli {
 
+std::string textOr(const nlohmann::json& j, const char* key) {
+  if (!j.is_object() || !j.contains(key) || !j[key].is_string()) return "?";
+  return j[key].get_ref<const std::string&>();
+}
+
 const std::vector<std::string>& checkedMetrics() {
   static const std::vector<std::string> k{"initial_pv_nm", "initial_rms_nm", "final_pv_nm",
                                           "final_rms_nm",  "cross_pv_nm",    "cross_rms_nm",
@@ -180,10 +185,10 @@ std::vector<Deviation> compareSummaries(const nlohmann::json& baseline, const nl
   };
   std::vector<Deviation> out;
   for (const auto& be : baseline["experiments"]) {
-    const std::string id = be.value("id", "?");
+    const std::string id = textOr(be, "id");
     const nlohmann::json* re = find(run["experiments"], "id", id);
     for (const auto& bg : be["groups"]) {
-      const std::string name = bg.value("name", "?");
+      const std::string name = textOr(bg, "name");
       const nlohmann::json* rg = re ? find((*re)["groups"], "name", name) : nullptr;
       for (const std::string& m : checkedMetrics()) {
         if (!bg.contains(m) || !bg[m].is_number()) continue;

@@ -30,6 +30,9 @@ struct Deviation {
   std::string reason;  ///< "beyond tolerance" or "missing in the run"
 };
 
+/// j[key] if it is a string, else "?" (nlohmann's value() trips GCC's -Wnull-dereference).
+std::string textOr(const nlohmann::json& j, const char* key);
+
 /// The metrics a regression check compares (per group of summary.json).
 const std::vector<std::string>& checkedMetrics();
 

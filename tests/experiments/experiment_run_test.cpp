@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -55,7 +56,9 @@ TEST_CASE("experiment run all --quick: structure and physics sanity, baseline ch
   }
   {
     std::ifstream in(out / "report" / "index.html");
-    const std::string html((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::ostringstream text;
+    text << in.rdbuf();
+    const std::string html = text.str();
     CHECK(html.find("data:image/png;base64,iVBORw0KGgo") != std::string::npos);  // PNG magic
     CHECK(html.find("http") == std::string::npos);  // self-contained: no links out
     CHECK(html.find("Experiment III") != std::string::npos);
@@ -142,7 +145,9 @@ TEST_CASE("experiment configs load; bad keys name the key and line") {
   const fs::path dir = fs::temp_directory_path() / "smoothsim_config_test";
   fs::create_directories(dir);
   std::ifstream in(kConfigs + "/exp1.toml");
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  const std::string text = buffer.str();
   std::ofstream(dir / "bad.toml") << text << "\n[metrology]\n";  // duplicate table: TOML error
   CHECK_THROWS_AS(smoothsim::cli::loadExperimentConfig((dir / "bad.toml").string()),
                   std::runtime_error);
