@@ -28,5 +28,11 @@ target_link_libraries(smoothsim_cli PRIVATE PkgConfig::HDF5 ${OpenCV_LIBS})
 # reuses simulate's TOML parser, simulate_config.cpp, and needs toml++).
 target_sources(smoothsim_cli PRIVATE pipeline.cpp summary.cpp report.cpp)
 
+# `simulate` (and `experiment run`): the TOML config parser, simulate_config.cpp, with toml++
+# from Debian's libtomlplusplus-dev.
+find_package(tomlplusplus REQUIRED)
+target_sources(smoothsim_cli PRIVATE simulate_config.cpp)
+target_link_libraries(smoothsim_cli PRIVATE tomlplusplus::tomlplusplus)
+
 add_executable(smoothsim main.cpp)
 target_link_libraries(smoothsim PRIVATE smoothsim_cli smoothsim_warnings)

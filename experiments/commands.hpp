@@ -28,4 +28,7 @@ void addExperimentRunCommand(CLI::App& experiment);
 /// `check --baseline B --run S`: regression check of two summary.json (command_check.cpp).
 void addCheckCommand(CLI::App& app);
 
+/// `simulate --config FILE.toml`: one removal simulation (command_simulate.cpp).
+void addSimulateCommand(CLI::App& app);
+
 }  // namespace smoothsim::cli

@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   smoothsim::cli::addIkCommand(app);
   smoothsim::cli::addMeasureCommand(app);
   smoothsim::cli::addToolpathCommand(app);
+  smoothsim::cli::addSimulateCommand(app);
   smoothsim::cli::addCheckCommand(app);
 
   // `experiment <name>`: the paper's experiments (calibration comparison, Experiments I-III).
