@@ -3,6 +3,7 @@
 # smoothsim::calibration (calibration/tracker_problem.hpp explains the plan).
 smoothsim_module(NAME calibration_tracker
   SOURCES ../registration.cpp ../tracker_model.cpp ../tracker_problem.cpp ../tracker_solver.cpp
+          ../tracker_calibration.cpp
   PUBLIC_DEPS smoothsim::calibration smoothsim::kinematics Eigen3::Eigen
   PRIVATE_DEPS fmt::fmt)
 

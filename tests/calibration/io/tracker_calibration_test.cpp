@@ -1,0 +1,198 @@
+// Tracker-frame calibration: registration, exact recovery of synthetic frames and errors,
+// analytic Jacobian, Huber outlier handling, and real IRB120 data.
+#include "calibration/metrics.hpp"
+#include "calibration/registration.hpp"
+#include "calibration/tracker_calibration.hpp"
+#include "calibration/io/dataset_csv.hpp"
+#include "tracker_test_util.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+
+namespace cal = smoothsim::calibration;
+namespace km = smoothsim::kinematics;
+
+namespace {
+
+double rotationAngle(const km::Pose& a, const km::Pose& b) {
+  return Eigen::AngleAxisd(a.linear().transpose() * b.linear()).angle();
+}
+
+}  // namespace
+
+TEST_CASE("Kabsch recovers a rigid transform exactly", "[calibration_io]") {
+  cal::Rng rng(3);
+  Eigen::Matrix3Xd a(3, 20);
+  for (int i = 0; i < 20; ++i) a.col(i) = Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal());
+  km::Pose T = km::Pose::Identity();
+  T.linear() = Eigen::AngleAxisd(2.5, Eigen::Vector3d(1, -2, 0.5).normalized()).matrix();
+  T.translation() = Eigen::Vector3d(3, -1, 2);
+  const km::Pose R = cal::kabsch(a, T * a);
+  CHECK(rotationAngle(R, T) < 1e-14);
+  CHECK((R.translation() - T.translation()).norm() < 1e-14);
+  CHECK(R.linear().determinant() == Approx(1.0));
+  CHECK_THROWS_AS(cal::kabsch(a.leftCols(2), a.leftCols(2)), std::invalid_argument);
+}
+
+TEST_CASE("registration recovers tracker_T_base and three SMR offsets from noise-free data", "[calibration_io]") {
+  const cal::TrackerModel truth = cal::test::trueModel(3, false, false);
+  const cal::MeasurementSet data = cal::test::measure(truth, 60, 11);
+  const cal::RegistrationSummary r = cal::registerFrames(truth.nominal, data);
+  CHECK(r.converged);
+  CHECK(r.rmse_m < 1e-10);
+  CHECK((r.tracker_T_base.translation() - truth.identified.world_T_base.translation()).norm() < 1e-9);
+  CHECK(rotationAngle(r.tracker_T_base, truth.identified.world_T_base) < 1e-9);
+  for (int k = 0; k < 3; ++k) CHECK((r.flange_p_smr_m[static_cast<std::size_t>(k)] - truth.flange_p_smr_m[static_cast<std::size_t>(k)]).norm() < 1e-9);
+}
+
+TEST_CASE("frames-only calibration recovers the frames exactly (both solver routes)", "[calibration_io]") {
+  for (int reflectors : {1, 3}) {
+    const cal::TrackerModel truth = cal::test::trueModel(reflectors, false, false);
+    const cal::MeasurementSet data = cal::test::measure(truth, 50, 12);
+    cal::TrackerCalibrationOptions o;
+    o.terms = cal::TermSet::kFrames;
+    o.method = reflectors == 1 ? "CILM" : "ILM";
+    const cal::TrackerCalibrationResult r = cal::calibrateTracker(truth.nominal, data, {}, o);
+    INFO("reflectors " << reflectors << " solver " << r.solver);
+    CHECK(r.solver == (reflectors == 1 ? "CalibrationProblem" : "TrackerProblem"));
+    const km::Pose& T = r.model.identified.world_T_base;
+    CHECK((T.translation() - truth.identified.world_T_base.translation()).norm() < 1e-9);
+    CHECK(rotationAngle(T, truth.identified.world_T_base) < 1e-9);
+    for (int k = 0; k < reflectors; ++k) {
+      CHECK((r.model.flange_p_smr_m[static_cast<std::size_t>(k)] - truth.flange_p_smr_m[static_cast<std::size_t>(k)]).norm() < 1e-9);
+    }
+    CHECK(cal::errorMetrics(r.train_errors_m).rmse_m < 1e-10);
+  }
+}
+
+TEST_CASE("noise-free frames + DH errors + compliance + gains: predictions and non-geometric terms recovered",
+          "[calibration_io]") {
+  const cal::TrackerModel truth = cal::test::trueModel(3, true, true);
+  const cal::MeasurementSet train = cal::test::measure(truth, 80, 13);
+  const cal::MeasurementSet test = cal::test::measure(truth, 30, 14);
+  cal::TrackerCalibrationOptions o;
+  o.method = "ILM";
+  o.terms = cal::TermSet::kGeometricComplianceGain;
+  const cal::TrackerCalibrationResult r = cal::calibrateTracker(truth.nominal, train, test, o);
+  INFO(r.summary.BriefReport());
+  CHECK(cal::errorMetrics(r.train_errors_m).rmse_m < 1e-9);
+  CHECK(cal::errorMetrics(cal::predictionErrors(r.model, test)).rmse_m < 1e-9);
+  // Compliance shapes are configuration-dependent: not absorbed by DH entries, so identified exactly.
+  for (int k = 0; k < cal::kNumComplianceTerms; ++k) {
+    CHECK(r.model.compliance_rad_per_m[static_cast<std::size_t>(k)] ==
+          Approx(truth.compliance_rad_per_m[static_cast<std::size_t>(k)]).margin(1e-8));
+  }
+  for (int j = 0; j < 5; ++j) CHECK(r.model.joint_gain[j] == Approx(truth.joint_gain[j]).margin(1e-8));
+  // The identifiability report names the merges the issue expects.
+  auto status = [&](const std::string& name) {
+    for (const auto& p : r.identifiability.report.parameters) if (p.name == name) return p.status;
+    return cal::ParameterStatus::kFixedByMask;
+  };
+  CHECK(status("dd2_m") == cal::ParameterStatus::kHayati);
+  CHECK(status("dbeta2_rad") == cal::ParameterStatus::kFree);
+  CHECK(status("base_rz_rad") == cal::ParameterStatus::kMerged);  // ≡ Δθ1
+  CHECK(status("base_tz_m") == cal::ParameterStatus::kMerged);    // ≡ Δd1
+  CHECK(r.identifiability.observability_index_o1 > 0.0);
+  CHECK(std::isfinite(r.identifiability.report.free_condition_number));
+}
+
+TEST_CASE("TrackerProblem Jacobian matches central differences", "[calibration_io]") {
+  const cal::TrackerModel truth = cal::test::trueModel(3, true, true);
+  const cal::MeasurementSet data = cal::test::measure(truth, 15, 15);
+  cal::TrackerModel start = truth;
+  start.identified = truth.nominal;
+  start.identified.world_T_base = truth.identified.world_T_base;
+  start.has_compliance = start.has_joint_gain = false;
+  start.joint_gain.setZero();
+  start.compliance_rad_per_m = {};
+  cal::ParameterMask mask;
+  mask.base = mask.tool = true;
+  cal::TrackerProblem p(start, data, {}, mask, {.compliance = true, .joint_gain = true});
+  p.setWeights(std::vector<double>(data.size(), 0.7));
+  cal::Rng rng(5);
+  Eigen::VectorXd x(p.numParameters());
+  // Base rotation entries: the analytic column is first order at x ≠ 0 (problem.hpp), so keep
+  // them at zero; every other entry is exact anywhere.
+  for (int k = 0; k < p.numParameters(); ++k) {
+    x[k] = p.parameterName(k).rfind("base_r", 0) == 0 ? 0.0 : 0.3 * p.columnScales()[k] * 1e-3 * rng.normal();
+  }
+  Eigen::MatrixXd J;
+  p.jacobian(x, &J);
+  for (int k = 0; k < p.numParameters(); ++k) {
+    const double h = 1e-4 * p.columnScales()[k] * 1e-3;
+    Eigen::VectorXd xp = x, xm = x, rp, rm;
+    xp[k] += h;
+    xm[k] -= h;
+    p.residuals(xp, &rp);
+    p.residuals(xm, &rm);
+    const Eigen::VectorXd fd = (rp - rm) / (2 * h);
+    INFO(p.parameterName(k));
+    CHECK((fd - J.col(k)).norm() <= 1e-6 * std::max(1.0, J.col(k).norm()));
+  }
+}
+
+TEST_CASE("Huber IRLS reports gross outliers and resists them", "[calibration_io]") {
+  const cal::TrackerModel truth = cal::test::trueModel(1, true, false);
+  cal::MeasurementSet train = cal::test::measure(truth, 120, 16, 0.01e-3);
+  const cal::MeasurementSet test = cal::test::measure(truth, 40, 17);
+  const std::vector<int> bad = {5, 40, 77, 100};
+  for (int i : bad) train[static_cast<std::size_t>(i)].tracker_p_smr_m += Eigen::Vector3d(2e-3, -1e-3, 1.5e-3);
+  cal::TrackerCalibrationOptions o;
+  o.method = "ILM";
+  const double plain = cal::errorMetrics(cal::predictionErrors(cal::calibrateTracker(truth.nominal, train, {}, o).model, test)).rmse_m;
+  o.huber_threshold_m = 0.05e-3;
+  const cal::TrackerCalibrationResult r = cal::calibrateTracker(truth.nominal, train, {}, o);
+  CHECK(r.solver == "TrackerProblem");
+  const double robust = cal::errorMetrics(cal::predictionErrors(r.model, test)).rmse_m;
+  CHECK(robust < 0.3 * plain);
+  REQUIRE(r.outliers.size() >= bad.size());
+  std::vector<int> top;
+  for (std::size_t k = 0; k < bad.size(); ++k) top.push_back(r.outliers[k].index);
+  std::sort(top.begin(), top.end());
+  CHECK(top == bad);
+  CHECK(r.outliers[0].weight < 0.05);
+}
+
+TEST_CASE("cross-validation folds keep the reflectors of one pose together", "[calibration_io]") {
+  const cal::TrackerModel truth = cal::test::trueModel(3, false, false);
+  const cal::MeasurementSet data = cal::test::measure(truth, 20, 18);
+  const std::vector<int> fold = cal::poseFolds(data, 4, 9);
+  for (std::size_t i = 0; i < data.size(); i += 3) {
+    CHECK(fold[i] == fold[i + 1]);
+    CHECK(fold[i] == fold[i + 2]);
+  }
+  std::vector<int> count(4, 0);
+  for (int f : fold) ++count[static_cast<std::size_t>(f)];
+  CHECK(count == std::vector<int>{15, 15, 15, 15});
+  CHECK(cal::poseFolds(data, 4, 9) == fold);  // seeded
+  CHECK_THROWS_AS(cal::poseFolds(data, 1, 9), std::invalid_argument);
+  CHECK_THROWS_AS(cal::poseFolds(data, 21, 9), std::invalid_argument);
+}
+
+TEST_CASE("real IRB120 data: geometric calibration beats frames-only by >= 30 % on a held-out fold",
+          "[calibration_io][real]") {
+  // The shared train set when present (700 poses), else the committed slice (120 poses × 3 SMRs).
+  const std::string shared = std::string(SMOOTHSIM_SHARED_DATA_DIR) + "/irb120_faro/train_smr1.csv";
+  const bool have_shared = std::filesystem::exists(shared);
+  cal::MeasurementSet data;
+  if (have_shared) {
+    data = cal::io::readDataCsv(shared).measurements;
+  } else {
+    for (const auto& m : cal::io::readDataCsv(std::string(SMOOTHSIM_TEST_DATA_DIR) + "/irb120_faro_slice.csv").measurements) {
+      if (m.reflector == 0) data.push_back(m);
+    }
+  }
+  const std::vector<int> fold = cal::poseFolds(data, 5, 1);
+  cal::MeasurementSet train, test;
+  for (std::size_t i = 0; i < data.size(); ++i) (fold[i] == 0 ? test : train).push_back(data[i]);
+  cal::TrackerCalibrationOptions o;
+  o.method = "CILM";
+  o.terms = cal::TermSet::kFrames;
+  const double frames = cal::errorMetrics(cal::predictionErrors(cal::calibrateTracker(km::irb120(), train, {}, o).model, test)).rmse_m;
+  o.terms = cal::TermSet::kGeometric;
+  const double geometric = cal::errorMetrics(cal::predictionErrors(cal::calibrateTracker(km::irb120(), train, {}, o).model, test)).rmse_m;
+  INFO("shared set: " << have_shared << ", frames " << frames * 1e3 << " mm, geometric " << geometric * 1e3 << " mm");
+  CHECK(frames > 0.5e-3);  // the nominal DH is really off by ~0.9 mm
+  CHECK(geometric <= 0.7 * frames);
+}
