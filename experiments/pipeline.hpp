@@ -56,7 +56,7 @@ struct ExperimentConfig {
   double band_min_mm = 1.0, band_max_mm = 10.0;
   double cross_section_angle_deg = 0.0;
   // [quick]: overrides of the removal/calibration settings for --quick
-  double quick_spacing_mm = 1.0;
+  double quick_spacing_mm = 0.4;
   int quick_passes = 2;
   double quick_step_mm = 1.0;
   int quick_calibration_poses = 60;
