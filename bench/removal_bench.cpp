@@ -33,7 +33,8 @@ void BM_ExperimentIGroup_EngineB(benchmark::State& state) {
     const Eigen::Vector3d& q = path.points[i].position_m;
     errors[i].normal_m = 0.3e-3 + 2e-3 * q.x();
     errors[i].across_m = 0.2e-3;
-    errors[i].tilt_along_rad = 5e-6;  // k_w·δθ·R = 2 kPa: full contact
+    // No tilt: with δθ = 5e-6 rad (k_w·δθ·R = 2 kPa) the 300 nm ripple troughs at the unloaded
+    // rim lose contact and ~45 % of the points need the exact contact solve (see BENCHMARKS.md).
   }
   for (auto _ : state) {
     const SimulationResult r = simulate(o, part, path, errors);
