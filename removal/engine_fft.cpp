@@ -125,6 +125,28 @@ class FftEngine {
         .minCoeff();
   }
 
+  /// Lower bound of the pressure q over the pad: the minimum of p0 − k_w⟨h_u⟩ + k_w·h_u +
+  /// g·(r − r̄) over the valid pixels within the kernel's reach (a superset of the footprint).
+  static double footprintMinimum(const detail::PreparedDwell& d, const PadKernel& k,
+                                 const Grid& h_u, const detail::Canvas& c, double k_w,
+                                 double base, const Eigen::Vector2d& centroid) {
+    const auto ix0 = static_cast<Eigen::Index>(std::floor(d.centre_px.x()));
+    const auto iy0 = static_cast<Eigen::Index>(std::floor(d.centre_px.y()));
+    const double reach2 = (k.reach_m + c.dx + c.dy) * (k.reach_m + c.dx + c.dy);
+    const Eigen::Vector2d& g = d.gradient_Pa_per_m;
+    double q_min = std::numeric_limits<double>::infinity();
+    for (Eigen::Index iy = iy0 - k.half_y; iy <= iy0 + 1 + k.half_y; ++iy) {
+      const double ry = (static_cast<double>(iy) - d.centre_px.y()) * c.dy;
+      for (Eigen::Index ix = ix0 - k.half_x; ix <= ix0 + 1 + k.half_x; ++ix) {
+        const double rx = (static_cast<double>(ix) - d.centre_px.x()) * c.dx;
+        if (c.valid(iy, ix) == 0.0 || rx * rx + ry * ry > reach2) continue;
+        q_min = std::min(q_min, k_w * h_u(iy, ix) + g.x() * (rx - centroid.x()) +
+                                    g.y() * (ry - centroid.y()));
+      }
+    }
+    return base + q_min;
+  }
+
   void runSlice(detail::EngineState& st, std::span<const detail::PreparedDwell> dwells) {
     const detail::Canvas& c = st.canvas;
     const double k_w = options_.tool.winklerStiffness();
@@ -177,7 +199,7 @@ class FftEngine {
                                     iy0 + 1 + k.half_y);
       const double p_bound =
           p0 + k_w * (low - mean_hu) - g.norm() * (k.reach_m + centroid.norm());
-      if (p_bound < 0.0) {
+      if (p_bound < 0.0 && footprintMinimum(d, k, h_u_, c, k_w, p0 - k_w * mean_hu, centroid) < 0.0) {
         exact.push_back(&d);
         continue;
       }
