@@ -73,7 +73,7 @@ TEST_CASE("smoothsim measure --json --no-filter --remove piston on the MetroPro 
   CHECK(j.at("conventions").at("rms").get<std::string>().find("mean") != std::string::npos);
 }
 
-TEST_CASE("smoothsim measure --out writes map PNG, PSD PNG + CSV and an HDF5 copy; the table "
+TEST_CASE("smoothsim measure --out writes map PNG, PSD PNG + CSV and an HDF5 copy, the table "
           "states the conventions") {
   const auto dir = scratchDir("measure_out");
   const Run run = runSmoothsim(fmt::format("measure '{}' --aperture-fraction 0.8 --band-mm 1,10 "
