@@ -190,7 +190,7 @@ TEST_CASE("MetroPro: truncated, malformed and unsupported files give one error l
                     dir / "missing.dat", "cannot open");
 }
 
-TEST_CASE("GSF: write/read round trip is bit-exact for float32-representable heights; NaN <-> "
+TEST_CASE("GSF: write/read round trip is bit-exact for float32-representable heights, NaN <-> "
           "mask only at the file boundary") {
   std::mt19937 rng(7);
   std::normal_distribution<float> noise(0.0f, 3e-8f);
