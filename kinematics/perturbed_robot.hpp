@@ -13,7 +13,10 @@ namespace smoothsim::kinematics {
 /// Δq_j = compliance_j · τ_j(q), τ_j the gravity torque about axis j of every mass distal to it.
 struct GravityCompliance {
   std::array<double, kNumJoints> link_mass_kg{};         ///< mass of link i (moves with joint i)
-  std::array<Eigen::Vector3d, kNumJoints> link_com_m{};  ///< centre of mass of link i in frame i
+  /// centre of mass of link i in frame i [m]; explicitly zeroed (Eigen leaves vectors unset)
+  std::array<Eigen::Vector3d, kNumJoints> link_com_m{
+      Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
+      Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
   double payload_kg = 0.0;                               ///< mass at the tool point
   Eigen::Vector3d gravity_base_m_s2{0.0, 0.0, -9.80665};  ///< gravity in the base frame
   std::array<double, kNumJoints> compliance_rad_per_Nm{};  ///< 0 = rigid joint
