@@ -31,4 +31,9 @@ void addCheckCommand(CLI::App& app);
 /// `simulate --config FILE.toml`: one removal simulation (command_simulate.cpp).
 void addSimulateCommand(CLI::App& app);
 
+/// `calibrate` / `evaluate`: calibration from laser-tracker CSV data, identified-model files
+/// (command_calibrate.cpp, command_evaluate.cpp).
+void addCalibrateCommand(CLI::App& app);
+void addEvaluateCommand(CLI::App& app);
+
 }  // namespace smoothsim::cli

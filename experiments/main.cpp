@@ -28,6 +28,8 @@ int main(int argc, char** argv) {
   smoothsim::cli::addMeasureCommand(app);
   smoothsim::cli::addToolpathCommand(app);
   smoothsim::cli::addSimulateCommand(app);
+  smoothsim::cli::addCalibrateCommand(app);
+  smoothsim::cli::addEvaluateCommand(app);
   smoothsim::cli::addCheckCommand(app);
 
   // `experiment <name>`: the paper's experiments (calibration comparison, Experiments I-III).
