@@ -87,3 +87,18 @@ TEST_CASE("Effective joint angles add gear harmonics and gravity compliance",
   CHECK(sag_m > 1e-4);
   CHECK(sag_m < 1e-2);
 }
+
+TEST_CASE("A default GravityCompliance is massless, rigid and has zeroed centres of mass",
+          "[kinematics][gravity]") {
+  const GravityCompliance compliance;
+  for (int i = 0; i < kNumJoints; ++i) {
+    CHECK(compliance.link_com_m[i].isZero(0.0));
+    CHECK(compliance.link_mass_kg[i] == 0.0);
+    CHECK(compliance.compliance_rad_per_Nm[i] == 0.0);
+  }
+  // With a payload only, the torques are finite and come from the payload alone.
+  GravityCompliance payload_only;
+  payload_only.payload_kg = 5.0;
+  const JointVector tau = gravityTorques(tx200(), payload_only, JointVector::Constant(0.3));
+  CHECK(tau.allFinite());
+}
