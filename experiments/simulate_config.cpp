@@ -94,6 +94,8 @@ std::map<std::string, Key> keyTable() {
   k["tool.pad_modulus_MPa"] = num("tool.pad_modulus_Pa", 1e6, [](auto& c) -> double& { return c.options.tool.pad_modulus_Pa; });
   k["tool.pad_thickness_mm"] = num("tool.pad_thickness_m", 1e-3, [](auto& c) -> double& { return c.options.tool.pad_thickness_m; });
   k["tool.plate_bending_stiffness_Nm"] = num("tool.plate_bending_stiffness_Nm", 1.0, [](auto& c) -> double& { return c.options.tool.plate_bending_stiffness_Nm; });
+  k["tool.backing_modulus_MPa"] = num("tool.backing_modulus_Pa", 1e6, [](auto& c) -> double& { return c.options.tool.backing_modulus_Pa; });
+  k["tool.backing_thickness_mm"] = num("tool.backing_thickness_m", 1e-3, [](auto& c) -> double& { return c.options.tool.backing_thickness_m; });
   k["tool.gaussian_sigma_mm"] = num("tool.gaussian_sigma_m", 1e-3, [](auto& c) -> double& { return c.options.tool.gaussian_sigma_m; });
   k["tool.spring_stiffness_N_per_mm"] = num("tool.spring_stiffness_N_per_m", 1e3, [](auto& c) -> double& { return c.options.tool.spring_stiffness_N_per_m; });
   k["tool.nominal_compression_mm"] = num("tool.nominal_compression_m", 1e-3, [](auto& c) -> double& { return c.options.tool.nominal_compression_m; });

@@ -53,7 +53,7 @@ Grid extract(const Grid& canvas_grid, const metrology::Surface& like, const Canv
 Prepared prepareDwells(const SimulationOptions& options, const toolpath::Path& path,
                        std::span<const toolpath::PathError> errors, const Canvas& canvas) {
   const Tool& tool = options.tool;
-  const double k_w = tool.winklerStiffness();
+  const double k_t = tool.tiltStiffness();
   const double feed = path.feed_m_per_s;
   if (!(std::isfinite(feed) && feed >= 0.0)) {
     throw std::invalid_argument(
@@ -88,7 +88,7 @@ Prepared prepareDwells(const SimulationOptions& options, const toolpath::Path& p
       const Eigen::Vector2d t_xy = t.head<2>().norm() > 0 ? t.head<2>().normalized()
                                                           : Eigen::Vector2d::UnitX();
       const Eigen::Vector2d a_xy(-t_xy.y(), t_xy.x());
-      d.gradient_Pa_per_m = k_w * (e.tilt_along_rad * t_xy - e.tilt_across_rad * a_xy);
+      d.gradient_Pa_per_m = k_t * (e.tilt_along_rad * t_xy - e.tilt_across_rad * a_xy);
       if (d.gradient_Pa_per_m.squaredNorm() > 0) out.any_tilt = true;
     }
     d.kernel = 0;

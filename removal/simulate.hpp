@@ -114,9 +114,12 @@ using PassCallback = std::function<bool(const PassRecord&, const metrology::Surf
 ///   F_i = headForce(tool, e_n,i);  A_c = Σ χ·valid·dA (contact area; < πR² over the edge);
 ///   h_u = T ⊛ h (the part of the surface the plate does not follow, T(f) of Tool);
 ///   q(r) = F_i/A_c + k_w·(h_u(r) − ⟨h_u⟩_pad) + g_i·(r − r̄_pad),
-///   g_i = k_w·(θ_along·t − θ_across·(n×t)) unless gimballed (tilt lever arm about the contact
-///   centroid r̄_pad), p = max(0, q + c) with c chosen so that Σ χ p dA = F_i (c = 0 in full
-///   contact); removal dz(r) = k_p·p(r)·K_i(r)·dt_i (Preston), K = χ·v_rel (PadKernel).
+///   g_i = k_t·(θ_along·t − θ_across·(n×t)) unless gimballed (tilt lever arm about the contact
+///   centroid r̄_pad; k_t = k_w·k_b/(k_w + k_b) = Tool::tiltStiffness(), the pad and the backing
+///   in series under the floating plate), p = max(0, q + c) with c chosen so that
+///   Σ χ p dA = F_i (c = 0 in full contact); removal dz(r) = k_p·p(r)·K_i(r)·dt_i (Preston),
+///   K = χ·v_rel (PadKernel). In partial contact the gradient is kept at g_i (the plate's moment
+///   balance is not re-solved for the reduced contact set).
 /// The pad centre is splatted bilinearly to the 4 nearest pixels (both engines).
 /// Heights are in the projected x–y frame of the grid; the head compression δ0 (mm) is not
 /// changed by the nm-scale surface.

@@ -1,6 +1,7 @@
 #include "removal/tool.hpp"
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include <fmt/format.h>
@@ -21,6 +22,18 @@ double Tool::criticalWavelength() const {
   return 2.0 * std::numbers::pi * std::pow(plate_bending_stiffness_Nm / winklerStiffness(), 0.25);
 }
 
+double Tool::backingStiffness() const {
+  if (backing_thickness_m == 0.0) return std::numeric_limits<double>::infinity();
+  return backing_modulus_Pa / backing_thickness_m;
+}
+
+double Tool::tiltStiffness() const {
+  const double k_w = winklerStiffness();
+  if (backing_thickness_m == 0.0) return k_w;
+  const double k_b = backingStiffness();
+  return k_w * k_b / (k_w + k_b);
+}
+
 double Tool::spinRadPerS() const { return spindle_rpm * 2.0 * std::numbers::pi / 60.0; }
 double Tool::orbitRadPerS() const { return orbit_rpm * 2.0 * std::numbers::pi / 60.0; }
 
@@ -36,6 +49,10 @@ bool Tool::IsValid(std::string* error) const {
   if (!range("pad_modulus_Pa", pad_modulus_Pa, 1e5, 1e9)) return false;
   if (!range("pad_thickness_m", pad_thickness_m, 1e-4, 2e-2)) return false;
   if (!range("plate_bending_stiffness_Nm", plate_bending_stiffness_Nm, 1e-6, 1e4)) return false;
+  if (!range("backing_thickness_m", backing_thickness_m, 0.0, 5e-2)) return false;
+  if (backing_thickness_m > 0.0 && !range("backing_modulus_Pa", backing_modulus_Pa, 1e4, 1e9)) {
+    return false;
+  }
   if (contact_profile == ContactProfile::kGaussian &&
       !(gaussian_sigma_m > 0.0 && gaussian_sigma_m <= padRadius())) {
     return fail(error, fmt::format("gaussian_sigma_m: {} outside (0, pad radius {}]",

@@ -1,6 +1,19 @@
 #pragma once
 // The smoothing tool: a rotating pad (Winkler layer under a semi-rigid plate) on a compliant or
 // pneumatic head (DESIGN.md §4.4). Value type plus the closed-form quantities of the model.
+//
+// Layers, from the spindle down: rigid holder → compliant backing (rubber/foam, Winkler
+// k_b = E_b/t_b) → thin semi-rigid plate (bending stiffness D_b) → pad (Winkler k_w = E/t) → part.
+// Tilt: a rigid-body tilt δθ of the holder relative to the surface is shared by the two
+// foundations in series. The plate floats between them; the moment balance over the pad,
+// k_b·(δθ − φ)·I = k_w·φ·I, gives the plate tilt φ = k_b·δθ/(k_b + k_w) relative to the surface and
+// the pressure gradient across the pad k_w·φ = k_t·δθ with k_t = k_w·k_b/(k_w + k_b)
+// (tiltStiffness()). Without backing (thickness 0: rigid holder) k_t = k_w.
+// Ripple: the plate transfer T(λ) is taken with k_w alone. With a backing the plate on two
+// foundations has T = (D_b·k⁴ + k_b)/(D_b·k⁴ + k_b + k_w); the k_b terms shift T by at most
+// k_b/k_w = 0.5 % with the defaults (and the long-wavelength limit from 0 to k_b/(k_b + k_w),
+// i.e. k_t times a form error, which the removal of the form itself dominates), so they are
+// neglected.
 
 #include <string>
 
@@ -40,6 +53,15 @@ struct Tool {
   /// (≈ 0.25 mm aluminium) gives λ_c = 2π(D_b/k_w)^¼ ≈ 10 mm: the 4 mm ripple is bridged
   /// (T ≈ 0.97), form errors longer than ~20 mm are followed.
   double plate_bending_stiffness_Nm = 0.13;
+  /// Young's modulus E_b of the compliant backing between the rigid holder and the plate [Pa],
+  /// [1e4, 1e9]. 1 MPa: soft silicone rubber (Shore A ≈ 30, E ≈ 1 MPa) or a dense closed-cell
+  /// foam (0.1–10 MPa), the usual backing of semi-rigid and bonnet-type smoothing laps.
+  double backing_modulus_Pa = 1e6;
+  /// Thickness t_b of the backing [m], [0, 50] mm; 0 = no backing (the plate sits on a rigid
+  /// holder: tilt gradient k_w·δθ). 10 mm with 1 MPa gives k_b = 1e8 Pa/m = k_w/200: a 1 mrad tilt
+  /// makes a gradient of ≈ 1e5 Pa/m, ±2 kPa across Φ40 against the 5 kPa mean (full contact up to
+  /// δθ ≈ 2.5 mrad) instead of ±400 kPa on a rigid holder.
+  double backing_thickness_m = 10e-3;
   /// Contact weight across the pad face.
   ContactProfile contact_profile = ContactProfile::kFlat;
   /// σ of the Gaussian contact weight [m], (0, D/2]; used with ContactProfile::kGaussian.
@@ -53,7 +75,8 @@ struct Tool {
   /// Pneumatic head force [N], (0, 1000]; used with HeadType::kPneumatic.
   double pneumatic_force_N = 6.28;
   /// Gimballed head: the pad follows the local surface slope, so tool tilt gives no pressure
-  /// gradient. Not gimballed (default, a rigid spindle): tilt δθ adds k_w·δθ·x across the pad.
+  /// gradient. Not gimballed (default, a rigid spindle): tilt δθ adds k_t·δθ·x across the pad
+  /// (k_t = tiltStiffness()).
   bool gimballed = false;
 
   /// Checks every field against its range (and the nominal pressure against [0.1, 100] kPa);
@@ -65,6 +88,11 @@ struct Tool {
   [[nodiscard]] double padArea() const;
   /// k_w = E/t [Pa/m].
   [[nodiscard]] double winklerStiffness() const { return pad_modulus_Pa / pad_thickness_m; }
+  /// k_b = E_b/t_b [Pa/m]; +∞ without backing (t_b = 0).
+  [[nodiscard]] double backingStiffness() const;
+  /// k_t = k_w·k_b/(k_w + k_b) [Pa/m]: pressure gradient per radian of holder tilt (k_w without
+  /// backing).
+  [[nodiscard]] double tiltStiffness() const;
   /// λ_c = 2π (D_b/k_w)^¼ [m] (bridging model: Mehta & Reid 1999; Tuell, Burge & Anderson 2002).
   [[nodiscard]] double criticalWavelength() const;
   /// ω [rad/s].

@@ -4,6 +4,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <vector>
@@ -215,45 +216,151 @@ TEST_CASE("normal error changes removal by −K_s·e_n/F; lift-off at e_n ≥ δ
   CHECK(mean_removal(1.5e-3) == Approx(z0).epsilon(1e-9));
 }
 
-TEST_CASE("tilt gives a k_w·δθ·x pressure gradient unless gimballed; big tilt lifts one side",
-          "[removal][tilt]") {
-  SimulationOptions o = smallToolOptions();
-  const double dx = 0.25e-3;
+namespace {
+
+/// One dwell of 1 s at the origin of a flat Φ30 square (feed 5 mm/s, so K > 0 over the whole
+/// pad): the pressure p = removal/(k_p·dt·K) on the pad pixels (centre on a pixel, so no
+/// bilinear splat), χ and the pixel offsets.
+struct SingleDwell {
+  std::vector<double> x, y, chi, p;
+  double dA = 0.0;
+  SimulationResult result;
+};
+SingleDwell singleTiltedDwell(const SimulationOptions& o, double tilt_along, double tilt_across) {
+  const double dx = 0.25e-3, feed = 5e-3;
   const metrology::Surface part = flatSquare(15e-3, dx);
   toolpath::Path path;
-  toolpath::DwellPoint p;
-  p.dwell_s = 1.0;
-  path.points.push_back(p);  // one dwell at the origin, feed 0 (symmetric spin kernel)
-  const double p0 = o.tool.pneumatic_force_N / o.tool.padArea();
-  const double k_w = o.tool.winklerStiffness();
-  const double theta = 0.5 * p0 / (k_w * o.tool.padRadius());  // full contact
+  path.feed_m_per_s = feed;
+  toolpath::DwellPoint pt;
+  pt.dwell_s = 1.0;
+  path.points.push_back(pt);
   std::vector<toolpath::PathError> errors(1);
-  errors[0].tilt_along_rad = theta;
-  const Eigen::Index c = part.nx() / 2, off = 20;  // ±5 mm along x
-  for (const EngineType engine : {EngineType::kFft, EngineType::kExact}) {
-    o.engine.type = engine;
-    o.tool.gimballed = false;
-    SimulationResult r = simulate(o, part, path, errors);
-    const double x = off * dx;
-    CHECK(r.removal_m(c, c + off) / r.removal_m(c, c - off) ==
-          Approx((p0 + k_w * theta * x) / (p0 - k_w * theta * x)).epsilon(1e-4));
-    CHECK(r.pressure.partial_contact_points == 0);
-    o.tool.gimballed = true;
-    r = simulate(o, part, path, errors);
-    CHECK(r.removal_m(c, c + off) / r.removal_m(c, c - off) == Approx(1.0).epsilon(1e-9));
+  errors[0].tilt_along_rad = tilt_along;
+  errors[0].tilt_across_rad = tilt_across;
+  SingleDwell s;
+  s.result = simulate(o, part, path, errors);
+  s.dA = dx * dx;
+  const PadKernel k = makePadKernel(o.tool, feed, dx, dx);
+  const Eigen::Index c = part.nx() / 2;
+  for (Eigen::Index ky = 0; ky < k.weight.rows(); ++ky) {
+    for (Eigen::Index kx = 0; kx < k.weight.cols(); ++kx) {
+      if (k.weight(ky, kx) <= 0.0) continue;
+      const Eigen::Index iy = c + ky - k.half_y, ix = c + kx - k.half_x;
+      s.x.push_back(part.x(ix));
+      s.y.push_back(part.y(iy));
+      s.chi.push_back(k.weight(ky, kx));
+      s.p.push_back(s.result.removal_m(iy, ix) /
+                    (o.process.preston_m2_per_N * pt.dwell_s * k.speed_weight(ky, kx)));
+    }
   }
-  // Four times the tilt: the −x rim lifts off, the pressure re-balances (both engines agree).
-  o.tool.gimballed = false;
-  errors[0].tilt_along_rad = 4 * theta;
+  return s;
+}
+
+/// Least-squares plane p = a + g_x·x + g_y·y over the pixels with |ρ| ≤ radius.
+Eigen::Vector3d pressurePlane(const SingleDwell& s, double radius) {
+  Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d atb = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < s.p.size(); ++i) {
+    if (std::hypot(s.x[i], s.y[i]) > radius) continue;
+    const Eigen::Vector3d row(1.0, s.x[i], s.y[i]);
+    ata += row * row.transpose();
+    atb += row * s.p[i];
+  }
+  return ata.ldlt().solve(atb);
+}
+
+/// Σ χ·p·dA: the force the pad carries.
+double padForce(const SingleDwell& s) {
+  double f = 0.0;
+  for (std::size_t i = 0; i < s.p.size(); ++i) f += s.chi[i] * s.p[i] * s.dA;
+  return f;
+}
+
+}  // namespace
+
+TEST_CASE("backing and pad in series: k_t = k_w·k_b/(k_w + k_b); no backing gives k_w",
+          "[removal][tilt]") {
+  Tool t;
+  CHECK(t.backingStiffness() == Approx(1e8).epsilon(1e-12));
+  CHECK(t.tiltStiffness() == Approx(1.0 / (1.0 / t.winklerStiffness() + 1.0 / 1e8)).epsilon(1e-12));
+  CHECK(t.tiltStiffness() < t.backingStiffness());
+  t.backing_thickness_m = 0.0;
+  CHECK(t.tiltStiffness() == t.winklerStiffness());
+  CHECK(std::isinf(t.backingStiffness()));
+  std::string error;
+  CHECK(t.IsValid(&error));
+  t.backing_thickness_m = -1e-3;
+  CHECK_FALSE(t.IsValid(&error));
+  CHECK(error.find("backing_thickness_m") != std::string::npos);
+  t.backing_thickness_m = 5e-3;
+  t.backing_modulus_Pa = 1e3;
+  CHECK_FALSE(t.IsValid(&error));
+  CHECK(error.find("backing_modulus_Pa") != std::string::npos);
+}
+
+TEST_CASE("a tilted flat pad in full contact has p(x) = F/A + k_t·δθ·x unless gimballed",
+          "[removal][tilt]") {
+  for (const double backing_m : {10e-3, 0.0}) {  // default backing; rigid holder (k_t = k_w)
+    SimulationOptions o = smallToolOptions();
+    o.tool.backing_thickness_m = backing_m;
+    const double k_t = o.tool.tiltStiffness();
+    if (backing_m == 0.0) CHECK(k_t == o.tool.winklerStiffness());
+    const double dx = 0.25e-3;
+    const double a_c = makePadKernel(o.tool, 5e-3, dx, dx).area_m2;
+    const double p0 = o.tool.pneumatic_force_N / a_c;
+    const double theta = 0.5 * p0 / (k_t * o.tool.padRadius());  // |g|·R = 0.56·p0
+    for (const EngineType engine : {EngineType::kFft, EngineType::kExact}) {
+      INFO("backing " << backing_m << " m, engine " << static_cast<int>(engine));
+      o.engine.type = engine;
+      o.tool.gimballed = false;
+      SingleDwell s = singleTiltedDwell(o, theta, 0.5 * theta);
+      CHECK(s.result.pressure.partial_contact_points == 0);
+      Eigen::Vector3d plane = pressurePlane(s, 0.8 * o.tool.padRadius());
+      // Tilt about t_across by θ_along presses +x in; θ_across about t_along lifts +y.
+      CHECK(plane(1) == Approx(k_t * theta).epsilon(1e-6));
+      CHECK(plane(2) == Approx(-0.5 * k_t * theta).epsilon(1e-6));
+      CHECK(plane(0) == Approx(p0).epsilon(1e-6));
+      CHECK(padForce(s) == Approx(o.tool.pneumatic_force_N).epsilon(1e-9));
+      o.tool.gimballed = true;
+      s = singleTiltedDwell(o, theta, 0.5 * theta);
+      plane = pressurePlane(s, 0.8 * o.tool.padRadius());
+      CHECK(std::abs(plane(1)) < 1e-9 * k_t * theta);
+      CHECK(std::abs(plane(2)) < 1e-9 * k_t * theta);
+      CHECK(plane(0) == Approx(p0).epsilon(1e-9));
+    }
+  }
+}
+
+TEST_CASE("partial contact starts at k_t·δθ·R = F/A and keeps Σ p dA = F", "[removal][tilt]") {
+  SimulationOptions o = smallToolOptions();  // Φ20, 5 kPa; R = 40 pixels: rim pixel at x = −R
+  const double dx = 0.25e-3;
+  const double p0 = o.tool.pneumatic_force_N / makePadKernel(o.tool, 5e-3, dx, dx).area_m2;
+  const double threshold = p0 / (o.tool.tiltStiffness() * o.tool.padRadius());
+  CHECK(threshold == Approx(5.03e-3).epsilon(0.01));  // Φ20 at 5 kPa (the Φ40 default: 2.5 mrad)
+  for (const EngineType engine : {EngineType::kFft, EngineType::kExact}) {
+    INFO("engine " << static_cast<int>(engine));
+    o.engine.type = engine;
+    const SingleDwell below = singleTiltedDwell(o, 0.999 * threshold, 0.0);
+    CHECK(below.result.pressure.partial_contact_points == 0);
+    CHECK(*std::min_element(below.p.begin(), below.p.end()) > 0.0);
+    for (const double factor : {1.001, 4.0}) {
+      INFO("tilt / threshold " << factor);
+      const SingleDwell above = singleTiltedDwell(o, factor * threshold, 0.0);
+      CHECK(above.result.pressure.partial_contact_points == 1);
+      CHECK(*std::min_element(above.p.begin(), above.p.end()) == 0.0);  // the −x rim lifts
+      CHECK(padForce(above) == Approx(o.tool.pneumatic_force_N).epsilon(1e-9));
+    }
+  }
+  // Far beyond the threshold the engines agree to rounding, the −x side is off.
   o.engine.type = EngineType::kFft;
-  const SimulationResult b = simulate(o, part, path, errors);
+  const SingleDwell b = singleTiltedDwell(o, 4.0 * threshold, 0.0);
   o.engine.type = EngineType::kExact;
-  const SimulationResult a = simulate(o, part, path, errors);
-  CHECK(a.pressure.partial_contact_points == 1);
-  CHECK(b.pressure.partial_contact_points == 1);
-  CHECK(a.removal_m(c, c - 36) == 0.0);  // x = −9 mm: lifted
-  CHECK(a.removal_m(c, c + 36) > 0.0);
-  CHECK((a.removal_m - b.removal_m).abs().maxCoeff() < 1e-12 * a.removal_m.abs().maxCoeff());
+  const SingleDwell a = singleTiltedDwell(o, 4.0 * threshold, 0.0);
+  const metrology::Grid& ra = a.result.removal_m;
+  const Eigen::Index c = ra.cols() / 2;
+  CHECK(ra(c, c - 36) == 0.0);  // x = −9 mm
+  CHECK(ra(c, c + 36) > 0.0);
+  CHECK((ra - b.result.removal_m).abs().maxCoeff() < 1e-12 * ra.abs().maxCoeff());
 }
 
 TEST_CASE("mass balance: removed volume = Σ k_p·F·v̄·dt in full contact", "[removal][mass]") {
@@ -305,6 +412,7 @@ TEST_CASE("engines A and B agree on a Φ40 mm part with path errors", "[removal]
   SimulationOptions o;
   o.tool.pad_diameter_m = 20e-3;
   o.tool.spring_stiffness_N_per_m = 800.0;  // 5.1 kPa
+  o.tool.backing_thickness_m = 0.0;  // rigid holder: 0.1 mrad tilts reach partial contact
   o.process.preston_m2_per_N = 1.6e-12;
   PlanarRasterSpec rs;
   rs.half_width_m = 28e-3;
