@@ -1,11 +1,18 @@
 // Removal engine benchmarks (numbers in BENCHMARKS.md, "Removal" section):
-//  - one Experiment I group with engine B: Φ150 part, 0.2 mm grid, the default process (Φ40 pad,
-//    8 mm pitch, 0.5 mm step, 20 mm/s, 10 passes, 20 mm overrun) — target < 10 s;
+//  - one Experiment I group with engine B: Φ150 part, 0.2 mm grid, the default process of
+//    experiments/configs/exp1.toml ([tool]: Φ40 pad, 200 rpm, k_w 2e10 Pa/m, D_b 0.13 N·m,
+//    spring 3.14 N/mm × 2 mm, not gimballed, default 1 MPa × 10 mm backing; [process]: k_p
+//    1.5e-12 m²/N, 10 mm/s, 8 mm pitch, 0.5 mm step, 12 passes, 20 mm overrun, alternating x/y
+//    rasters; [engine]: 4 lines per slice, no snapshots), with path errors of the size the robot
+//    leaves (normal 0.3 mm + gradient, lateral 0.2 mm, tilt ≈ 1 mrad rms) — target < 10 s;
 //  - engine B vs engine A side by side on the same mid-size case (Φ60 part, 0.25 mm grid,
-//    Φ20 pad, 2 passes, path errors with tilt) — target B ≥ 20× faster.
+//    Φ20 pad, 2 passes, path errors with tilt) — target B ≥ 20× faster; BM_MidSizeSideBySide
+//    runs both in one iteration and reports the ratio.
 
 #include <benchmark/benchmark.h>
 
+#include <chrono>
+#include <cmath>
 #include <vector>
 
 #include "removal/initial_surface.hpp"
@@ -17,51 +24,89 @@ namespace {
 using namespace smoothsim;
 using namespace smoothsim::removal;
 
-void BM_ExperimentIGroup_EngineB(benchmark::State& state) {
-  const InitialSurfaceSpec spec = InitialSurfaceSpec::ExperimentI();  // Φ150, 0.2 mm
-  const metrology::Surface part = makeInitialSurface(spec);
-  SimulationOptions o;  // the default process
-  PlanarRasterSpec rs;
-  rs.half_width_m = 0.5 * spec.part_diameter_m + o.process.overrun_m;
-  rs.pitch_m = o.process.pitch_m;
-  rs.step_m = o.process.step_m;
-  rs.feed_m_per_s = o.process.feed_m_per_s;
-  rs.passes = o.process.passes;
-  const toolpath::Path path = planarRaster(rs);
+/// Smooth path errors of the calibrated robot's size over a part: a constant offset plus a
+/// gradient over the part and slow variation along the path (Exp I --quick: tilt 0.8–1.35 mrad
+/// rms, normal error a fraction of a mm).
+std::vector<toolpath::PathError> robotLikeErrors(const toolpath::Path& path) {
   std::vector<toolpath::PathError> errors(path.points.size());
   for (std::size_t i = 0; i < errors.size(); ++i) {
     const Eigen::Vector3d& q = path.points[i].position_m;
-    errors[i].normal_m = 0.3e-3 + 2e-3 * q.x();
-    errors[i].across_m = 0.2e-3;
-    // No tilt: with δθ = 5e-6 rad (k_w·δθ·R = 2 kPa) the 300 nm ripple troughs at the unloaded
-    // rim lose contact and ~45 % of the points need the exact contact solve (see BENCHMARKS.md).
+    const double s = static_cast<double>(i);
+    errors[i].normal_m = 0.3e-3 + 2e-3 * q.x() + 0.05e-3 * std::sin(0.003 * s);
+    errors[i].along_m = 0.1e-3 * std::cos(0.002 * s);
+    errors[i].across_m = 0.2e-3 + 1e-3 * q.y();
+    errors[i].tilt_along_rad = 0.8e-3 + 4e-3 * q.y() + 0.2e-3 * std::sin(0.004 * s);
+    errors[i].tilt_across_rad = -0.6e-3 + 3e-3 * q.x();
   }
-  for (auto _ : state) {
-    const SimulationResult r = simulate(o, part, path, errors);
-    benchmark::DoNotOptimize(r.removal_m.data());
-    state.counters["dwell_points"] = static_cast<double>(r.summary.dwell_points);
-    state.counters["slices"] = static_cast<double>(r.summary.slices);
-    state.counters["exact_points"] = static_cast<double>(r.summary.exact_points);
-    state.counters["grid_px"] = static_cast<double>(part.nx() * part.ny());
-  }
+  return errors;
 }
-BENCHMARK(BM_ExperimentIGroup_EngineB)->Unit(benchmark::kSecond)->Iterations(1);
 
-struct MidSizeCase {
+struct Case {
   metrology::Surface part;
   toolpath::Path path;
   std::vector<toolpath::PathError> errors;
   SimulationOptions options;
 };
 
-MidSizeCase midSizeCase() {
-  MidSizeCase c;
+/// exp1.toml's [surface]/[tool]/[process]/[engine] (the default process) on a 0.2 mm grid.
+Case experimentIGroup() {
+  Case c;
+  InitialSurfaceSpec spec = InitialSurfaceSpec::ExperimentI();  // Φ150, sine 4 mm 300 nm, 5 nm bg
+  spec.spacing_m = 0.2e-3;
+  spec.background.exponent = 2.0;
+  spec.background.seed = 101;  // group BC
+  c.part = makeInitialSurface(spec);
+  SimulationOptions& o = c.options;  // Tool defaults = exp1.toml [tool]
+  o.process.preston_m2_per_N = 1.5e-12;
+  o.process.feed_m_per_s = 10e-3;
+  o.process.pitch_m = 8e-3;
+  o.process.step_m = 0.5e-3;
+  o.process.passes = 12;
+  o.process.overrun_m = 20e-3;
+  o.engine.type = EngineType::kFft;
+  o.engine.lines_per_slice = 4;
+  o.engine.snapshot_every_passes = 0;
+  PlanarRasterSpec rs;
+  rs.half_width_m = 0.5 * spec.part_diameter_m + o.process.overrun_m;
+  rs.pitch_m = o.process.pitch_m;
+  rs.step_m = o.process.step_m;
+  rs.feed_m_per_s = o.process.feed_m_per_s;
+  rs.passes = o.process.passes;
+  rs.rotate_passes = true;
+  c.path = planarRaster(rs);
+  c.errors = robotLikeErrors(c.path);
+  return c;
+}
+
+void setCounters(benchmark::State& state, const SimulationResult& r) {
+  state.counters["dwell_points"] = static_cast<double>(r.summary.dwell_points);
+  state.counters["slices"] = static_cast<double>(r.summary.slices);
+  state.counters["exact_points"] = static_cast<double>(r.summary.exact_points);
+  state.counters["partial_points"] = static_cast<double>(r.pressure.partial_contact_points);
+  state.counters["ffts"] = static_cast<double>(r.summary.fft_executions);
+}
+
+void BM_ExperimentIGroup_EngineB(benchmark::State& state) {
+  Case c = experimentIGroup();
+  c.options.engine.fft_measure = state.range(0) != 0;
+  for (auto _ : state) {
+    const SimulationResult r = simulate(c.options, c.part, c.path, c.errors);
+    benchmark::DoNotOptimize(r.removal_m.data());
+    setCounters(state, r);
+    state.counters["grid_px"] = static_cast<double>(c.part.nx() * c.part.ny());
+    state.counters["final_rms_nm"] = r.summary.passes.back().surface_rms_m * 1e9;
+  }
+}
+BENCHMARK(BM_ExperimentIGroup_EngineB)->Arg(0)->Arg(1)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+
+Case midSizeCase() {
+  Case c;
   InitialSurfaceSpec spec = InitialSurfaceSpec::ExperimentI();
   spec.part_diameter_m = 60e-3;
   spec.spacing_m = 0.25e-3;
   c.part = makeInitialSurface(spec);
   c.options.tool.pad_diameter_m = 20e-3;
-  c.options.tool.spring_stiffness_N_per_m = 800.0;
+  c.options.tool.spring_stiffness_N_per_m = 800.0;  // 5.1 kPa on Φ20
   PlanarRasterSpec rs;
   rs.half_width_m = 40e-3;
   rs.pitch_m = 4e-3;
@@ -69,28 +114,49 @@ MidSizeCase midSizeCase() {
   rs.passes = 2;
   rs.rotate_passes = true;
   c.path = planarRaster(rs);
-  c.errors.resize(c.path.points.size());
-  for (std::size_t i = 0; i < c.errors.size(); ++i) {
-    const Eigen::Vector3d& q = c.path.points[i].position_m;
-    c.errors[i].normal_m = 0.3e-3 + 10e-3 * q.x();
-    c.errors[i].across_m = 0.2e-3;
-    c.errors[i].tilt_along_rad = 5e-6;
-  }
+  c.errors = robotLikeErrors(c.path);
   return c;
 }
 
 void BM_MidSize(benchmark::State& state) {
-  MidSizeCase c = midSizeCase();
+  Case c = midSizeCase();
   c.options.engine.type = state.range(0) == 0 ? EngineType::kFft : EngineType::kExact;
   for (auto _ : state) {
     const SimulationResult r = simulate(c.options, c.part, c.path, c.errors);
     benchmark::DoNotOptimize(r.removal_m.data());
-    state.counters["dwell_points"] = static_cast<double>(r.summary.dwell_points);
-    state.counters["ffts"] = static_cast<double>(r.summary.fft_executions);
+    setCounters(state, r);
   }
   state.SetLabel(state.range(0) == 0 ? "engine B (FFT)" : "engine A (exact)");
 }
-BENCHMARK(BM_MidSize)->Arg(0)->Arg(1)->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_MidSize)->Arg(0)->Arg(1)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+
+/// Both engines back to back on the same case in one iteration (the same machine load for
+/// both); counters: wall time of each and the ratio A/B, and the A–B difference.
+void BM_MidSizeSideBySide(benchmark::State& state) {
+  Case c = midSizeCase();
+  for (auto _ : state) {
+    using Clock = std::chrono::steady_clock;
+    c.options.engine.type = EngineType::kFft;
+    const auto t0 = Clock::now();
+    const SimulationResult b = simulate(c.options, c.part, c.path, c.errors);
+    const auto t1 = Clock::now();
+    c.options.engine.type = EngineType::kExact;
+    const SimulationResult a = simulate(c.options, c.part, c.path, c.errors);
+    const auto t2 = Clock::now();
+    const double tb = std::chrono::duration<double>(t1 - t0).count();
+    const double ta = std::chrono::duration<double>(t2 - t1).count();
+    const double n = static_cast<double>(c.part.validCount());
+    const auto rms = [&](const metrology::Grid& g) {
+      return std::sqrt(c.part.valid.select(g.square(), 0.0).sum() / n);
+    };
+    state.counters["B_s"] = tb;
+    state.counters["A_s"] = ta;
+    state.counters["A_over_B"] = ta / tb;
+    state.counters["diff_rel"] = rms(a.removal_m - b.removal_m) / rms(a.removal_m);
+    state.counters["B_exact_points"] = static_cast<double>(b.summary.exact_points);
+  }
+}
+BENCHMARK(BM_MidSizeSideBySide)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 
 }  // namespace
 

@@ -98,19 +98,22 @@ Prepared prepareDwells(const SimulationOptions& options, const toolpath::Path& p
   return out;
 }
 
-PlateFilter::PlateFilter(const Tool& tool, const Canvas& canvas, bool measure)
-    : fft_(canvas.ny, canvas.nx, measure) {
+Grid plateTransferSpectrum(const Tool& tool, const Canvas& canvas) {
   const Eigen::Index half = canvas.nx / 2 + 1;
-  transfer_.resize(canvas.ny, half);
+  Grid transfer(canvas.ny, half);
   const double inv_n = 1.0 / static_cast<double>(canvas.nx * canvas.ny);
   for (Eigen::Index iy = 0; iy < canvas.ny; ++iy) {
     const double fy = metrology::fftFrequency(iy, canvas.ny, canvas.dy);
     for (Eigen::Index ix = 0; ix < half; ++ix) {
       const double fx = static_cast<double>(ix) / (static_cast<double>(canvas.nx) * canvas.dx);
-      transfer_(iy, ix) = plateTransferAtFrequency(tool, std::hypot(fx, fy)) * inv_n;
+      transfer(iy, ix) = plateTransferAtFrequency(tool, std::hypot(fx, fy)) * inv_n;
     }
   }
+  return transfer;
 }
+
+PlateFilter::PlateFilter(const Tool& tool, const Canvas& canvas, bool measure)
+    : fft_(canvas.ny, canvas.nx, measure), transfer_(plateTransferSpectrum(tool, canvas)) {}
 
 void PlateFilter::unfollowed(const Grid& h, Grid& h_u, long* fft_count) {
   fft_.realBuffer() = h;
@@ -119,14 +122,6 @@ void PlateFilter::unfollowed(const Grid& h, Grid& h_u, long* fft_count) {
   fft_.executeInverse();
   h_u = fft_.realBuffer();
   *fft_count += 2;
-}
-
-void PlateFilter::unfollowedFromSpectrum(const metrology::ComplexGrid& h_hat, Grid& h_u,
-                                         long* fft_count) {
-  fft_.spectrumBuffer() = h_hat * transfer_;
-  fft_.executeInverse();
-  h_u = fft_.realBuffer();
-  *fft_count += 1;
 }
 
 bool footprintOnCanvas(const PadKernel& k, const Eigen::Vector2d& centre_px, const Canvas& c) {

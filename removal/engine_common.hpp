@@ -58,15 +58,16 @@ struct Prepared {
 Prepared prepareDwells(const SimulationOptions& options, const toolpath::Path& path,
                        std::span<const toolpath::PathError> errors, const Canvas& canvas);
 
+/// T(|f|)/N of the tool's plate on the canvas' half-spectrum (N = canvas size: includes the
+/// 1/N of the unnormalised inverse FFT).
+Grid plateTransferSpectrum(const Tool& tool, const Canvas& canvas);
+
 /// h_u = T ⊛ h on the canvas (T of the tool's plate), plans reused.
 class PlateFilter {
  public:
   PlateFilter(const Tool& tool, const Canvas& canvas, bool measure);
   /// h_u from h (both canvas-sized); adds the 2 FFTs to *fft_count.
   void unfollowed(const Grid& h, Grid& h_u, long* fft_count);
-  /// The same starting from the spectrum of h already in hand (half-spectrum, unnormalised).
-  void unfollowedFromSpectrum(const metrology::ComplexGrid& h_hat, Grid& h_u, long* fft_count);
-  [[nodiscard]] const Grid& transfer() const { return transfer_; }
 
  private:
   metrology::Fft2d fft_;

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "removal/engine_common.hpp"
@@ -14,56 +16,89 @@ namespace {
 using detail::Grid;
 using metrology::ComplexGrid;
 
-/// Places a kernel image into a canvas-sized grid with its centre at (0, 0), wrapped.
-Grid wrapKernel(const Grid& image, Eigen::Index half_x, Eigen::Index half_y,
-                const detail::Canvas& c) {
-  Grid g = Grid::Zero(c.ny, c.nx);
+/// Places a kernel image into an ny × nx grid with its centre at (0, 0), wrapped.
+Grid wrapKernel(const Grid& image, Eigen::Index half_x, Eigen::Index half_y, Eigen::Index ny,
+                Eigen::Index nx) {
+  Grid g = Grid::Zero(ny, nx);
   for (Eigen::Index iy = 0; iy < image.rows(); ++iy) {
-    const Eigen::Index y = ((iy - half_y) % c.ny + c.ny) % c.ny;
+    const Eigen::Index y = ((iy - half_y) % ny + ny) % ny;
     for (Eigen::Index ix = 0; ix < image.cols(); ++ix) {
-      const Eigen::Index x = ((ix - half_x) % c.nx + c.nx) % c.nx;
+      const Eigen::Index x = ((ix - half_x) % nx + nx) % nx;
       g(y, x) += image(iy, ix);
     }
   }
   return g;
 }
 
+/// A rectangle of canvas pixels: rows y0 .. y0+ny−1, columns x0 .. x0+nx−1.
+struct Rect {
+  Eigen::Index y0 = 0, x0 = 0, ny = 0, nx = 0;
+};
+
+/// FFT plan and kernel spectra of one box size. The removal of a slice (and the pad means it
+/// needs) is a convolution local to the slice's footprint region, so it is evaluated on a box
+/// of FFT-friendly size around that region instead of the whole canvas: with box side
+/// ≥ region side, the circular wrap cannot alias inside the region (offsets within the region
+/// are ≤ span + half, aliases ≥ half + 1), and only the region is read back.
+struct BoxPlan {
+  BoxPlan(const PadKernel& k, Eigen::Index ny, Eigen::Index nx, bool measure, bool tilt,
+          double dA)
+      : fft(ny, nx, measure) {
+    const double inv_n = 1.0 / static_cast<double>(ny * nx);
+    k_hat = spectrum(wrapKernel(k.speed_weight, k.half_x, k.half_y, ny, nx)) * inv_n;
+    if (tilt) {
+      kx_hat = spectrum(wrapKernel(k.speed_weight_x, k.half_x, k.half_y, ny, nx)) * inv_n;
+      ky_hat = spectrum(wrapKernel(k.speed_weight_y, k.half_x, k.half_y, ny, nx)) * inv_n;
+    }
+    chi_conj = spectrum(wrapKernel(k.weight, k.half_x, k.half_y, ny, nx)).conjugate() *
+               (inv_n * dA);
+  }
+  ComplexGrid spectrum(const Grid& g) {
+    fft.realBuffer() = g;
+    fft.executeForward();
+    return fft.spectrumBuffer();
+  }
+  metrology::Fft2d fft;
+  ComplexGrid k_hat, kx_hat, ky_hat;  ///< FFT/N of K, ρ_x K, ρ_y K
+  ComplexGrid chi_conj;               ///< conj(FFT(χ))·dA/N: correlation with the contact weight
+};
+
 /// The whole state of engine B for one run (built on the first pass, when the canvas exists).
 class FftEngine {
  public:
   FftEngine(const SimulationOptions& options, detail::EngineState& st)
       : options_(options),
+        kernel_(st.prepared.kernels.front()),
         fft_(st.canvas.ny, st.canvas.nx, options.engine.fft_measure),
-        plate_(options.tool, st.canvas, options.engine.fft_measure),
-        inv_n_(1.0 / static_cast<double>(st.canvas.nx * st.canvas.ny)) {
+        transfer_(detail::plateTransferSpectrum(options.tool, st.canvas)),
+        tilt_(st.prepared.any_tilt) {
     const detail::Canvas& c = st.canvas;
-    const bool tilt = st.prepared.any_tilt;
-    for (const PadKernel& k : st.prepared.kernels) {
-      KernelSpectra s;
-      s.k = spectrum(wrapKernel(k.speed_weight, k.half_x, k.half_y, c), st) * inv_n_;
-      if (tilt) {
-        s.kx = spectrum(wrapKernel(k.speed_weight_x, k.half_x, k.half_y, c), st) * inv_n_;
-        s.ky = spectrum(wrapKernel(k.speed_weight_y, k.half_x, k.half_y, c), st) * inv_n_;
-      }
-      spectra_.push_back(std::move(s));
-    }
-    // χ is the same for every feed direction (it does not depend on the velocity).
-    const PadKernel& k0 = st.prepared.kernels.front();
+    const PadKernel& k = kernel_;
+    const double inv_n = 1.0 / static_cast<double>(c.nx * c.ny);
     const double dA = c.dx * c.dy;
-    chi_conj_ = spectrum(wrapKernel(k0.weight, k0.half_x, k0.half_y, c), st).conjugate() *
-                (inv_n_ * dA);
-    const ComplexGrid valid_hat = spectrum(c.valid, st);
-    area_ = inverse(valid_hat * chi_conj_, st);
-    if (tilt) {
-      const ComplexGrid wx = spectrum(wrapKernel(k0.weight_x, k0.half_x, k0.half_y, c), st);
-      const ComplexGrid wy = spectrum(wrapKernel(k0.weight_y, k0.half_x, k0.half_y, c), st);
-      moment_x_ = inverse(valid_hat * wx.conjugate() * (inv_n_ * dA), st);
-      moment_y_ = inverse(valid_hat * wy.conjugate() * (inv_n_ * dA), st);
+    const BoxPlan& full = plan(c.ny, c.nx);
+    auto forward = [&](const Grid& g) {
+      fft_.realBuffer() = g;
+      fft_.executeForward();
+      ++st.summary.fft_executions;
+      return ComplexGrid(fft_.spectrumBuffer());
+    };
+    auto inverse = [&](const ComplexGrid& spectrum) {
+      fft_.spectrumBuffer() = spectrum;
+      fft_.executeInverse();
+      ++st.summary.fft_executions;
+      return Grid(fft_.realBuffer());
+    };
+    const ComplexGrid valid_hat = forward(c.valid);
+    area_ = inverse(valid_hat * full.chi_conj);
+    if (tilt_) {
+      const ComplexGrid wx = forward(wrapKernel(k.weight_x, k.half_x, k.half_y, c.ny, c.nx));
+      const ComplexGrid wy = forward(wrapKernel(k.weight_y, k.half_x, k.half_y, c.ny, c.nx));
+      moment_x_ = inverse(valid_hat * wx.conjugate() * (inv_n * dA));
+      moment_y_ = inverse(valid_hat * wy.conjugate() * (inv_n * dA));
     }
-    d_w_.assign(spectra_.size(), Grid());
-    d_t_.assign(spectra_.size(), Grid());
-    d_gx_.assign(spectra_.size(), Grid());
-    d_gy_.assign(spectra_.size(), Grid());
+    tile_min_.setConstant((c.ny + kTile - 1) / kTile, (c.nx + kTile - 1) / kTile,
+                          std::numeric_limits<double>::infinity());
   }
 
   void runPass(detail::EngineState& st, std::span<const detail::PreparedDwell> dwells) {
@@ -88,191 +123,337 @@ class FftEngine {
   }
 
  private:
-  struct KernelSpectra {
-    ComplexGrid k, kx, ky;  ///< FFT/N of K, ρ_x K, ρ_y K
-  };
+  static constexpr Eigen::Index kTile = 8;
 
-  ComplexGrid spectrum(const Grid& g, detail::EngineState& st) {
-    fft_.realBuffer() = g;
-    fft_.executeForward();
-    ++st.summary.fft_executions;
-    return fft_.spectrumBuffer();
-  }
-  Grid inverse(const ComplexGrid& s, detail::EngineState& st) {
-    fft_.spectrumBuffer() = s;
-    fft_.executeInverse();
-    ++st.summary.fft_executions;
-    return fft_.realBuffer();
+  /// The plan of an ny × nx box (made on first use; one per distinct slice extent).
+  BoxPlan& plan(Eigen::Index ny, Eigen::Index nx) {
+    auto& slot = plans_[{ny, nx}];
+    if (!slot) {
+      slot = std::make_unique<BoxPlan>(kernel_, ny, nx, options_.engine.fft_measure, tilt_,
+                                       kernel_.dx_m * kernel_.dy_m);
+    }
+    return *slot;
   }
 
-  static constexpr Eigen::Index kTile = 16;
-
-  /// Minimum of h_u over the valid pixels of each kTile × kTile tile (+∞ if none).
-  void tileMinima(const Grid& h_u, const detail::Canvas& c) {
-    const Eigen::Index ty = (c.ny + kTile - 1) / kTile, tx = (c.nx + kTile - 1) / kTile;
-    tile_min_ = Grid::Constant(ty, tx, std::numeric_limits<double>::infinity());
-    for (Eigen::Index iy = 0; iy < c.ny; ++iy) {
-      for (Eigen::Index ix = 0; ix < c.nx; ++ix) {
+  /// Minimum of h_u over the valid pixels of each kTile × kTile tile meeting `r` (+∞ if none).
+  void tileMinima(const detail::Canvas& c, const Rect& r) {
+    const Eigen::Index ty0 = r.y0 / kTile, ty1 = (r.y0 + r.ny - 1) / kTile;
+    const Eigen::Index tx0 = r.x0 / kTile, tx1 = (r.x0 + r.nx - 1) / kTile;
+    tile_min_.block(ty0, tx0, ty1 - ty0 + 1, tx1 - tx0 + 1) =
+        std::numeric_limits<double>::infinity();
+    for (Eigen::Index iy = ty0 * kTile; iy < std::min(c.ny, (ty1 + 1) * kTile); ++iy) {
+      for (Eigen::Index ix = tx0 * kTile; ix < std::min(c.nx, (tx1 + 1) * kTile); ++ix) {
         if (c.valid(iy, ix) == 0.0) continue;
         double& m = tile_min_(iy / kTile, ix / kTile);
-        m = std::min(m, h_u(iy, ix));
+        m = std::min(m, h_u_(iy, ix));
       }
     }
-  }
-  double boxMinimum(Eigen::Index x0, Eigen::Index x1, Eigen::Index y0, Eigen::Index y1) const {
-    return tile_min_.block(y0 / kTile, x0 / kTile, y1 / kTile - y0 / kTile + 1,
-                           x1 / kTile - x0 / kTile + 1)
-        .minCoeff();
   }
 
-  /// Lower bound of the pressure q over the pad: the minimum of p0 − k_w⟨h_u⟩ + k_w·h_u +
-  /// g·(r − r̄) over the valid pixels within the kernel's reach (a superset of the footprint).
-  static double footprintMinimum(const detail::PreparedDwell& d, const PadKernel& k,
-                                 const Grid& h_u, const detail::Canvas& c, double k_w,
-                                 double base, const Eigen::Vector2d& centroid) {
-    const auto ix0 = static_cast<Eigen::Index>(std::floor(d.centre_px.x()));
-    const auto iy0 = static_cast<Eigen::Index>(std::floor(d.centre_px.y()));
-    const double reach2 = (k.reach_m + c.dx + c.dy) * (k.reach_m + c.dx + c.dy);
-    const Eigen::Vector2d& g = d.gradient_Pa_per_m;
-    double q_min = std::numeric_limits<double>::infinity();
-    for (Eigen::Index iy = iy0 - k.half_y; iy <= iy0 + 1 + k.half_y; ++iy) {
-      const double ry = (static_cast<double>(iy) - d.centre_px.y()) * c.dy;
-      for (Eigen::Index ix = ix0 - k.half_x; ix <= ix0 + 1 + k.half_x; ++ix) {
-        const double rx = (static_cast<double>(ix) - d.centre_px.x()) * c.dx;
-        if (c.valid(iy, ix) == 0.0 || rx * rx + ry * ry > reach2) continue;
-        q_min = std::min(q_min, k_w * h_u(iy, ix) + g.x() * (rx - centroid.x()) +
-                                    g.y() * (ry - centroid.y()));
+  /// One pixel of the low-pressure tail of a footprint.
+  struct TailPixel {
+    Eigen::Index iy, ix;
+    double a, b, q;  ///< χ and K blended at the pixel, full-contact pressure q [Pa]
+  };
+  /// A tile of the footprint (its pixels enter the tail once tau exceeds the bound).
+  struct TileBox {
+    double bound;  ///< lower bound of q over the tile's pad pixels [Pa]; +∞ once scanned
+    Eigen::Index x0, x1, y0, y1;  ///< pixel box (inclusive), clipped to the kernel box
+  };
+
+  /// The per-point pressure field q(r) = base + k_w·h_u(r) + g·r (r from the pad centre), the
+  /// kernel blend of the point and its full-contact normalisation.
+  struct PointField {
+    Eigen::Index ix0 = 0, iy0 = 0;
+    double w[2][2] = {{0, 0}, {0, 0}};
+    Eigen::Vector2d centre_px = Eigen::Vector2d::Zero();
+    Eigen::Vector2d g = Eigen::Vector2d::Zero();
+    double base = 0.0;   ///< p0 − k_w⟨h_u⟩ − g·r̄ [Pa]
+    double sum_a = 0.0;  ///< Σ χ over valid pixels (A_c/dA)
+  };
+
+  /// χ and K of the point's bilinearly blended kernel at canvas pixel (iy, ix).
+  void blend(const PointField& f, Eigen::Index iy, Eigen::Index ix, double* a, double* b) const {
+    const PadKernel& k = kernel_;
+    for (int cy = 0; cy < 2; ++cy) {
+      const Eigen::Index ky = iy - (f.iy0 + cy) + k.half_y;
+      if (ky < 0 || ky >= k.weight.rows()) continue;
+      for (int cx = 0; cx < 2; ++cx) {
+        const Eigen::Index kx = ix - (f.ix0 + cx) + k.half_x;
+        if (kx < 0 || kx >= k.weight.cols()) continue;
+        *a += f.w[cy][cx] * k.weight(ky, kx);
+        *b += f.w[cy][cx] * k.speed_weight(ky, kx);
       }
     }
-    return base + q_min;
+  }
+
+  /// Offset c ≤ 0 with Σ χ·max(0, q + c) = F/dA (0 in full contact), solved on the tail of the
+  /// footprint only: G(c) = c·Σχ + Σ_{q<−c} χ·(−q − c) is convex, piecewise linear and
+  /// increasing with G(0) ≥ 0, so Newton from c = 0 decreases monotonically onto the root (as in
+  /// detail::removeExact). A lower bound of q per tile (tile minimum of h_u, tilt lever at the
+  /// tile corners) decides full contact without touching the pixels; otherwise tiles are
+  /// scanned lazily so that the tail holds every pad pixel with q < tau, tau ≥ −c. Adds
+  /// −k_p·dt·(q + c)·K on the lifted pixels to correction_ (box coordinates) and returns c;
+  /// *partial is set when some pixel lifts.
+  double contactOffset(const PointField& f, const detail::PreparedDwell& d,
+                       const detail::Canvas& c, const Rect& box, double k_w, double target,
+                       bool* partial) {
+    const PadKernel& k = kernel_;
+    const Eigen::Index bx0 = f.ix0 - k.half_x, bx1 = f.ix0 + 1 + k.half_x;
+    const Eigen::Index by0 = f.iy0 - k.half_y, by1 = f.iy0 + 1 + k.half_y;
+    const double reach = k.reach_m + 0.5 * (c.dx + c.dy);
+    boxes_.clear();
+    double lowest = std::numeric_limits<double>::infinity();
+    for (Eigen::Index ty = by0 / kTile; ty <= by1 / kTile; ++ty) {
+      const Eigen::Index y0 = std::max(by0, ty * kTile), y1 = std::min(by1, ty * kTile + kTile - 1);
+      const double ry0 = (static_cast<double>(y0) - f.centre_px.y()) * c.dy;
+      const double ry1 = (static_cast<double>(y1) - f.centre_px.y()) * c.dy;
+      const double near_y = ry0 > 0 ? ry0 : (ry1 < 0 ? ry1 : 0.0);
+      const double lever_y = std::min(f.g.y() * ry0, f.g.y() * ry1);
+      for (Eigen::Index tx = bx0 / kTile; tx <= bx1 / kTile; ++tx) {
+        const double hmin = tile_min_(ty, tx);
+        if (!std::isfinite(hmin)) continue;  // no valid pixel
+        const Eigen::Index x0 = std::max(bx0, tx * kTile);
+        const Eigen::Index x1 = std::min(bx1, tx * kTile + kTile - 1);
+        const double rx0 = (static_cast<double>(x0) - f.centre_px.x()) * c.dx;
+        const double rx1 = (static_cast<double>(x1) - f.centre_px.x()) * c.dx;
+        const double near_x = rx0 > 0 ? rx0 : (rx1 < 0 ? rx1 : 0.0);
+        if (near_x * near_x + near_y * near_y > reach * reach) continue;  // outside the pad
+        const double bound =
+            f.base + k_w * hmin + std::min(f.g.x() * rx0, f.g.x() * rx1) + lever_y;
+        boxes_.push_back({bound, x0, x1, y0, y1});
+        lowest = std::min(lowest, bound);
+      }
+    }
+    *partial = false;
+    if (!(lowest < 0.0)) return 0.0;  // q ≥ 0 on the whole pad: full contact
+    tail_.clear();
+    std::size_t unscanned = boxes_.size();
+    double tau = 0.0;
+    auto extend = [&](double new_tau) {
+      tau = new_tau;
+      for (TileBox& t : boxes_) {
+        if (!(t.bound < tau)) continue;
+        t.bound = std::numeric_limits<double>::infinity();
+        --unscanned;
+        for (Eigen::Index iy = t.y0; iy <= t.y1; ++iy) {
+          const double ry = (static_cast<double>(iy) - f.centre_px.y()) * c.dy;
+          for (Eigen::Index ix = t.x0; ix <= t.x1; ++ix) {
+            if (c.valid(iy, ix) == 0.0) continue;
+            double a = 0.0, b = 0.0;
+            blend(f, iy, ix, &a, &b);
+            if (a <= 0.0) continue;
+            const double rx = (static_cast<double>(ix) - f.centre_px.x()) * c.dx;
+            tail_.push_back(
+                {iy, ix, a, b, f.base + k_w * h_u_(iy, ix) + f.g.x() * rx + f.g.y() * ry});
+          }
+        }
+      }
+    };
+    extend(0.0);
+    double offset = 0.0;
+    for (int iteration = 0; iteration < 200; ++iteration) {
+      double g_value = offset * f.sum_a, slope = f.sum_a;
+      for (const TailPixel& px : tail_) {
+        if (px.q + offset < 0.0) {
+          g_value -= px.a * (px.q + offset);
+          slope -= px.a;
+        }
+      }
+      if (g_value <= 1e-14 * target || slope <= 0.0) break;
+      const double next = offset - g_value / slope;
+      if (-next >= tau && unscanned > 0) {
+        extend(1.5 * std::max(-next, tau));  // complete the tail first, then take the step
+        continue;
+      }
+      offset = next;
+    }
+    const double scale = options_.process.preston_m2_per_N * d.dt_s;
+    for (const TailPixel& px : tail_) {
+      if (px.q + offset < 0.0) {
+        correction_(px.iy - box.y0, px.ix - box.x0) -= scale * (px.q + offset) * px.b;
+        *partial = true;
+      }
+    }
+    return offset;
+  }
+
+  /// The slice's footprint region (every pixel a pad of the slice can touch) and the FFT box
+  /// around it.
+  std::pair<Rect, Rect> sliceRegion(const detail::Canvas& c,
+                                    std::span<const detail::PreparedDwell> dwells) const {
+    Eigen::Index y_lo = c.ny, y_hi = -1, x_lo = c.nx, x_hi = -1;
+    for (const detail::PreparedDwell& d : dwells) {
+      if (!d.on_canvas || d.force_N <= 0.0 || d.dt_s <= 0.0) continue;
+      const auto ix0 = static_cast<Eigen::Index>(std::floor(d.centre_px.x()));
+      const auto iy0 = static_cast<Eigen::Index>(std::floor(d.centre_px.y()));
+      x_lo = std::min(x_lo, ix0);
+      x_hi = std::max(x_hi, ix0 + 1);
+      y_lo = std::min(y_lo, iy0);
+      y_hi = std::max(y_hi, iy0 + 1);
+    }
+    Rect region, box;
+    if (y_hi < 0) return {region, box};
+    region.y0 = y_lo - kernel_.half_y;
+    region.x0 = x_lo - kernel_.half_x;
+    region.ny = y_hi - y_lo + 1 + 2 * kernel_.half_y;
+    region.nx = x_hi - x_lo + 1 + 2 * kernel_.half_x;
+    auto side = [](Eigen::Index need, Eigen::Index canvas) {
+      const Eigen::Index n = detail::goodFftSize(need);
+      return n < canvas ? n : canvas;
+    };
+    box.ny = side(region.ny, c.ny);
+    box.nx = side(region.nx, c.nx);
+    box.y0 = std::clamp(region.y0 - (box.ny - region.ny) / 2, Eigen::Index{0}, c.ny - box.ny);
+    box.x0 = std::clamp(region.x0 - (box.nx - region.nx) / 2, Eigen::Index{0}, c.nx - box.nx);
+    return {region, box};
   }
 
   void runSlice(detail::EngineState& st, std::span<const detail::PreparedDwell> dwells) {
     const detail::Canvas& c = st.canvas;
     const double k_w = options_.tool.winklerStiffness();
     const double k_p = options_.process.preston_m2_per_N;
-    const bool tilt = st.prepared.any_tilt;
+    const double dA = c.dx * c.dy;
     ++st.summary.slices;
+    const auto [region, box] = sliceRegion(c, dwells);
+    if (region.ny == 0) {
+      for (const detail::PreparedDwell& d : dwells) st.record(d, {});
+      return;
+    }
+    // Region and box offsets relative to the box.
+    const Eigen::Index ry = region.y0 - box.y0, rx = region.x0 - box.x0;
+    BoxPlan& bp = plan(box.ny, box.nx);
+    metrology::Fft2d& fft = bp.fft;
+    for (Grid* g : {&d_w_, &d_t_, &d_gx_, &d_gy_, &correction_}) {
+      if (g->rows() != box.ny || g->cols() != box.nx) *g = Grid::Zero(box.ny, box.nx);
+    }
 
-    // The held surface: h_u = T ⊛ h and M(g) = Σ valid·h_u·χ(· − g)·dA.
-    const ComplexGrid h_hat = spectrum(st.h, st);
-    plate_.unfollowedFromSpectrum(h_hat, h_u_, &st.summary.fft_executions);
-    const Grid mean_field = inverse(spectrum(h_u_ * c.valid, st) * chi_conj_, st);
-    tileMinima(h_u_, c);
+    // The held surface: h_u = T ⊛ h on the canvas; M = Σ valid·h_u·χ(· − g)·dA on the box
+    // (input restricted to the region, so the wrap cannot alias).
+    fft_.realBuffer() = st.h;
+    fft_.executeForward();
+    fft_.spectrumBuffer() *= transfer_;
+    fft_.executeInverse();
+    h_u_ = fft_.realBuffer();
+    fft.realBuffer().setZero();
+    fft.realBuffer().block(ry, rx, region.ny, region.nx) =
+        h_u_.block(region.y0, region.x0, region.ny, region.nx) *
+        c.valid.block(region.y0, region.x0, region.ny, region.nx);
+    fft.executeForward();
+    fft.spectrumBuffer() *= bp.chi_conj;
+    fft.executeInverse();
+    mean_field_ = fft.realBuffer();
+    st.summary.fft_executions += 4;
+    tileMinima(c, region);
 
-    std::vector<char> used(spectra_.size(), 0);
-    std::vector<const detail::PreparedDwell*> exact;
     for (const detail::PreparedDwell& d : dwells) {
       if (!d.on_canvas || d.force_N <= 0.0 || d.dt_s <= 0.0) {
         st.record(d, {});
         continue;
       }
-      const PadKernel& k = st.prepared.kernels[static_cast<std::size_t>(d.kernel)];
-      const auto ix0 = static_cast<Eigen::Index>(std::floor(d.centre_px.x()));
-      const auto iy0 = static_cast<Eigen::Index>(std::floor(d.centre_px.y()));
-      const double fx = d.centre_px.x() - static_cast<double>(ix0);
-      const double fy = d.centre_px.y() - static_cast<double>(iy0);
-      const double w[4] = {(1 - fx) * (1 - fy), fx * (1 - fy), (1 - fx) * fy, fx * fy};
-      const Eigen::Index gx[4] = {ix0, ix0 + 1, ix0, ix0 + 1};
-      const Eigen::Index gy[4] = {iy0, iy0, iy0 + 1, iy0 + 1};
+      PointField f;
+      f.ix0 = static_cast<Eigen::Index>(std::floor(d.centre_px.x()));
+      f.iy0 = static_cast<Eigen::Index>(std::floor(d.centre_px.y()));
+      f.centre_px = d.centre_px;
+      const double fx = d.centre_px.x() - static_cast<double>(f.ix0);
+      const double fy = d.centre_px.y() - static_cast<double>(f.iy0);
+      f.w[0][0] = (1 - fx) * (1 - fy);
+      f.w[0][1] = fx * (1 - fy);
+      f.w[1][0] = (1 - fx) * fy;
+      f.w[1][1] = fx * fy;
       double a_c = 0.0, sum_h = 0.0, mx = 0.0, my = 0.0;
-      for (int j = 0; j < 4; ++j) {
-        const double area = area_(gy[j], gx[j]);
-        a_c += w[j] * area;
-        sum_h += w[j] * mean_field(gy[j], gx[j]);
-        if (tilt) {
-          mx += w[j] * (moment_x_(gy[j], gx[j]) +
-                        (static_cast<double>(gx[j]) - d.centre_px.x()) * c.dx * area);
-          my += w[j] * (moment_y_(gy[j], gx[j]) +
-                        (static_cast<double>(gy[j]) - d.centre_px.y()) * c.dy * area);
+      for (int cy = 0; cy < 2; ++cy) {
+        for (int cx = 0; cx < 2; ++cx) {
+          const Eigen::Index gx = f.ix0 + cx, gy = f.iy0 + cy;
+          const double area = area_(gy, gx);
+          a_c += f.w[cy][cx] * area;
+          sum_h += f.w[cy][cx] * mean_field_(gy - box.y0, gx - box.x0);
+          if (tilt_) {
+            mx += f.w[cy][cx] * (moment_x_(gy, gx) +
+                                 (static_cast<double>(gx) - d.centre_px.x()) * c.dx * area);
+            my += f.w[cy][cx] * (moment_y_(gy, gx) +
+                                 (static_cast<double>(gy) - d.centre_px.y()) * c.dy * area);
+          }
         }
       }
-      if (a_c <= 1e-9 * k.area_m2) {
+      if (a_c <= 1e-9 * kernel_.area_m2) {
         st.record(d, {});
         continue;
       }
       const double p0 = d.force_N / a_c;
-      const double mean_hu = sum_h / a_c;
       const Eigen::Vector2d centroid(mx / a_c, my / a_c);
-      const Eigen::Vector2d& g = d.gradient_Pa_per_m;
-      const double low = boxMinimum(ix0 - k.half_x, ix0 + 1 + k.half_x, iy0 - k.half_y,
-                                    iy0 + 1 + k.half_y);
-      const double p_bound =
-          p0 + k_w * (low - mean_hu) - g.norm() * (k.reach_m + centroid.norm());
-      if (p_bound < 0.0 && footprintMinimum(d, k, h_u_, c, k_w, p0 - k_w * mean_hu, centroid) < 0.0) {
-        exact.push_back(&d);
-        continue;
-      }
-      const auto key = static_cast<std::size_t>(d.kernel);
-      if (!used[key]) {
-        used[key] = 1;
-        for (auto* grid : {&d_w_[key], &d_t_[key], &d_gx_[key], &d_gy_[key]}) {
-          if (grid->size() == 0) *grid = Grid::Zero(c.ny, c.nx);
+      f.g = d.gradient_Pa_per_m;
+      f.base = p0 - k_w * sum_h / a_c - f.g.dot(centroid);
+      f.sum_a = a_c / dA;
+      bool partial = false;
+      const double offset = contactOffset(f, d, c, box, k_w, d.force_N / dA, &partial);
+      if (partial) ++st.summary.exact_points;
+      const double base = f.base + offset;
+      for (int cy = 0; cy < 2; ++cy) {
+        for (int cx = 0; cx < 2; ++cx) {
+          const Eigen::Index gx = f.ix0 + cx, gy = f.iy0 + cy;
+          const double lever = f.g.x() * (static_cast<double>(gx) - d.centre_px.x()) * c.dx +
+                               f.g.y() * (static_cast<double>(gy) - d.centre_px.y()) * c.dy;
+          const double wt = f.w[cy][cx] * d.dt_s;
+          const Eigen::Index by = gy - box.y0, bx = gx - box.x0;
+          d_w_(by, bx) += wt * (base + lever);
+          d_t_(by, bx) += wt;
+          if (tilt_) {
+            d_gx_(by, bx) += wt * f.g.x();
+            d_gy_(by, bx) += wt * f.g.y();
+          }
         }
       }
-      const double base = p0 - k_w * mean_hu - g.dot(centroid);
-      for (int j = 0; j < 4; ++j) {
-        const double lever = g.x() * (static_cast<double>(gx[j]) - d.centre_px.x()) * c.dx +
-                             g.y() * (static_cast<double>(gy[j]) - d.centre_px.y()) * c.dy;
-        const double wt = w[j] * d.dt_s;
-        d_w_[key](gy[j], gx[j]) += wt * (base + lever);
-        d_t_[key](gy[j], gx[j]) += wt;
-        if (tilt) {
-          d_gx_[key](gy[j], gx[j]) += wt * g.x();
-          d_gy_[key](gy[j], gx[j]) += wt * g.y();
-        }
-      }
-      st.record(d, {true, false, p0});
+      st.record(d, {true, partial, p0});
     }
 
-    Grid removal = Grid::Zero(c.ny, c.nx);
-    bool any_linear = false;
-    ComplexGrid s1, s2;
-    for (std::size_t key = 0; key < spectra_.size(); ++key) {
-      if (!used[key]) continue;
-      const KernelSpectra& ks = spectra_[key];
-      ComplexGrid term1 = spectrum(d_w_[key], st) * ks.k;
-      if (tilt) {
-        term1 += spectrum(d_gx_[key], st) * ks.kx;
-        term1 += spectrum(d_gy_[key], st) * ks.ky;
-      }
-      ComplexGrid term2 = spectrum(d_t_[key], st) * ks.k;
-      if (!any_linear) {
-        s1 = std::move(term1);
-        s2 = std::move(term2);
-        any_linear = true;
-      } else {
-        s1 += term1;
-        s2 += term2;
-      }
-      for (auto* grid : {&d_w_[key], &d_t_[key], &d_gx_[key], &d_gy_[key]}) grid->setZero();
+    // R = k_p·valid·[D_w ⊛ K + D_gx ⊛ ρ_xK + D_gy ⊛ ρ_yK + k_w·h_u·(D_t ⊛ K)] + the lifted-pixel
+    // corrections, on the region.
+    fft.realBuffer() = d_w_;
+    fft.executeForward();
+    acc_ = fft.spectrumBuffer() * bp.k_hat;
+    if (tilt_) {
+      fft.realBuffer() = d_gx_;
+      fft.executeForward();
+      acc_ += fft.spectrumBuffer() * bp.kx_hat;
+      fft.realBuffer() = d_gy_;
+      fft.executeForward();
+      acc_ += fft.spectrumBuffer() * bp.ky_hat;
+      st.summary.fft_executions += 2;
     }
-    if (any_linear) {
-      removal = k_p * c.valid * (inverse(s1, st) + k_w * h_u_ * inverse(s2, st));
-    }
-    for (const detail::PreparedDwell* d : exact) {
-      const detail::ContactOutcome outcome = detail::removeExact(
-          st.prepared.kernels[static_cast<std::size_t>(d->kernel)], *d, h_u_, c, k_w, k_p,
-          removal, nullptr, scratch_);
-      ++st.summary.exact_points;
-      st.record(*d, outcome);
-    }
-    st.h -= removal;
-    st.removal += removal;
+    fft.spectrumBuffer() = acc_;
+    fft.executeInverse();
+    conv_ = fft.realBuffer().block(ry, rx, region.ny, region.nx);
+    fft.realBuffer() = d_t_;
+    fft.executeForward();
+    fft.spectrumBuffer() *= bp.k_hat;
+    fft.executeInverse();
+    st.summary.fft_executions += 4;
+    conv_ = k_p * c.valid.block(region.y0, region.x0, region.ny, region.nx) *
+                (conv_ + k_w * h_u_.block(region.y0, region.x0, region.ny, region.nx) *
+                             fft.realBuffer().block(ry, rx, region.ny, region.nx)) +
+            correction_.block(ry, rx, region.ny, region.nx);
+    st.h.block(region.y0, region.x0, region.ny, region.nx) -= conv_;
+    st.removal.block(region.y0, region.x0, region.ny, region.nx) += conv_;
+    for (Grid* g : {&d_w_, &d_t_, &d_gx_, &d_gy_, &correction_}) g->setZero();
   }
 
   const SimulationOptions& options_;
-  metrology::Fft2d fft_;
-  detail::PlateFilter plate_;
-  double inv_n_;
-  std::vector<KernelSpectra> spectra_;
-  ComplexGrid chi_conj_;  ///< conj(FFT(χ))·dA/N: correlation with the contact weight
-  Grid area_;             ///< A(g) = Σ valid·χ(· − g)·dA
-  Grid moment_x_, moment_y_;  ///< Σ valid·ρ·χ(· − g)·dA
-  Grid h_u_;
+  const PadKernel& kernel_;  ///< the one pad kernel (feed-direction averaged)
+  metrology::Fft2d fft_;     ///< canvas-sized plan for the plate filter
+  Grid transfer_;            ///< T/N on the canvas half-spectrum
+  bool tilt_;
+  std::map<std::pair<Eigen::Index, Eigen::Index>, std::unique_ptr<BoxPlan>> plans_;
+  ComplexGrid acc_;
+  Grid area_;                 ///< A(g) = Σ valid·χ(· − g)·dA (canvas)
+  Grid moment_x_, moment_y_;  ///< Σ valid·ρ·χ(· − g)·dA (canvas)
+  Grid h_u_;                  ///< T ⊛ h of the held surface (canvas)
+  Grid mean_field_;           ///< M on the slice's box
+  Grid conv_;                 ///< the slice's removal on its region
   Grid tile_min_;
-  detail::ExactScratch scratch_;
-  std::vector<Grid> d_w_, d_t_, d_gx_, d_gy_;
+  Grid d_w_, d_t_, d_gx_, d_gy_, correction_;  ///< on the slice's box
+  std::vector<TileBox> boxes_;
+  std::vector<TailPixel> tail_;
 };
 
 }  // namespace

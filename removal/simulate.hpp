@@ -34,8 +34,11 @@ struct EngineOptions {
   int max_points_per_slice = 0;
   /// Keep a snapshot of the surface every this many passes, [0, 1000]; 0 = final surface only.
   int snapshot_every_passes = 1;
-  /// Plan FFTs with FFTW_MEASURE (slower planning, faster execution).
-  bool fft_measure = true;
+  /// Plan FFTs with FFTW_MEASURE (slower planning, faster execution). Off by default: engine B
+  /// executes a few hundred FFTs over several box sizes, and measuring their plans costs more
+  /// than it saves (Exp I group: 6.3 s with FFTW_ESTIMATE, 14.7 s with FFTW_MEASURE, see
+  /// BENCHMARKS.md); FFTW_MEASURE plans may also differ run to run (not bit-reproducible).
+  bool fft_measure = false;
 
   bool IsValid(std::string* error) const;
 };
@@ -85,7 +88,8 @@ struct SimulationSummary {
   long dwell_points = 0;      ///< dwell points evaluated
   long slices = 0;            ///< engine B slices (engine A: surface updates)
   long fft_executions = 0;    ///< FFTs executed (forward + inverse)
-  long exact_points = 0;      ///< points solved by the exact footprint routine
+  long exact_points = 0;      ///< points whose contact was solved pixel by pixel (engine A:
+                              ///< every point in contact; engine B: the partial-contact points)
   double time_s = 0.0;        ///< wall time of simulate() [s]
   [[nodiscard]] std::string BriefReport() const;
 };

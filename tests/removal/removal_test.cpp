@@ -177,7 +177,7 @@ TEST_CASE("Gaussian TIF on a raster leaves a path ripple PV/z̄ = 4·exp(−2π�
   CHECK((*hi - *lo) / box.mean == Approx(4 * std::exp(-x)).epsilon(0.05));
 }
 
-TEST_CASE("normal error changes removal by −K_s·e_n/F; lift-off at e_n ≥ δ0", "[removal][head]") {
+TEST_CASE("normal error changes removal by −K_s·e_n/F, lift-off at e_n ≥ δ0", "[removal][head]") {
   SimulationOptions o;
   o.tool.pad_diameter_m = 20e-3;
   o.tool.spring_stiffness_N_per_m = 800.0;
@@ -278,7 +278,7 @@ double padForce(const SingleDwell& s) {
 
 }  // namespace
 
-TEST_CASE("backing and pad in series: k_t = k_w·k_b/(k_w + k_b); no backing gives k_w",
+TEST_CASE("backing and pad in series: k_t = k_w·k_b/(k_w + k_b), no backing gives k_w",
           "[removal][tilt]") {
   Tool t;
   CHECK(t.backingStiffness() == Approx(1e8).epsilon(1e-12));
@@ -347,7 +347,8 @@ TEST_CASE("partial contact starts at k_t·δθ·R = F/A and keeps Σ p dA = F", 
       INFO("tilt / threshold " << factor);
       const SingleDwell above = singleTiltedDwell(o, factor * threshold, 0.0);
       CHECK(above.result.pressure.partial_contact_points == 1);
-      CHECK(*std::min_element(above.p.begin(), above.p.end()) == 0.0);  // the −x rim lifts
+      // The −x rim lifts: p = 0 there (engine B: to the rounding of its FFT convolutions).
+      CHECK(std::abs(*std::min_element(above.p.begin(), above.p.end())) <= 1e-12 * p0);
       CHECK(padForce(above) == Approx(o.tool.pneumatic_force_N).epsilon(1e-9));
     }
   }
