@@ -76,7 +76,6 @@ class FftEngine {
     const PadKernel& k = kernel_;
     const double inv_n = 1.0 / static_cast<double>(c.nx * c.ny);
     const double dA = c.dx * c.dy;
-    const BoxPlan& full = plan(c.ny, c.nx);
     auto forward = [&](const Grid& g) {
       fft_.realBuffer() = g;
       fft_.executeForward();
@@ -90,7 +89,8 @@ class FftEngine {
       return Grid(fft_.realBuffer());
     };
     const ComplexGrid valid_hat = forward(c.valid);
-    area_ = inverse(valid_hat * full.chi_conj);
+    const ComplexGrid chi = forward(wrapKernel(k.weight, k.half_x, k.half_y, c.ny, c.nx));
+    area_ = inverse(valid_hat * chi.conjugate() * (inv_n * dA));
     if (tilt_) {
       const ComplexGrid wx = forward(wrapKernel(k.weight_x, k.half_x, k.half_y, c.ny, c.nx));
       const ComplexGrid wy = forward(wrapKernel(k.weight_y, k.half_x, k.half_y, c.ny, c.nx));
