@@ -131,29 +131,37 @@ void BM_MidSize(benchmark::State& state) {
 BENCHMARK(BM_MidSize)->Arg(0)->Arg(1)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 
 /// Both engines back to back on the same case in one iteration (the same machine load for
-/// both); counters: wall time of each and the ratio A/B, and the A–B difference.
+/// both), twice: the first round includes the process' first-use costs (FFTW planning, fresh
+/// pages), the second is warm. Counters: wall times, the ratios A/B and the A–B difference.
 void BM_MidSizeSideBySide(benchmark::State& state) {
   Case c = midSizeCase();
   for (auto _ : state) {
     using Clock = std::chrono::steady_clock;
-    c.options.engine.type = EngineType::kFft;
-    const auto t0 = Clock::now();
-    const SimulationResult b = simulate(c.options, c.part, c.path, c.errors);
-    const auto t1 = Clock::now();
-    c.options.engine.type = EngineType::kExact;
-    const SimulationResult a = simulate(c.options, c.part, c.path, c.errors);
-    const auto t2 = Clock::now();
-    const double tb = std::chrono::duration<double>(t1 - t0).count();
-    const double ta = std::chrono::duration<double>(t2 - t1).count();
+    double tb[2] = {0, 0}, ta[2] = {0, 0};
+    SimulationResult a, b;
+    for (int round = 0; round < 2; ++round) {
+      c.options.engine.type = EngineType::kFft;
+      const auto t0 = Clock::now();
+      b = simulate(c.options, c.part, c.path, c.errors);
+      const auto t1 = Clock::now();
+      c.options.engine.type = EngineType::kExact;
+      a = simulate(c.options, c.part, c.path, c.errors);
+      const auto t2 = Clock::now();
+      tb[round] = std::chrono::duration<double>(t1 - t0).count();
+      ta[round] = std::chrono::duration<double>(t2 - t1).count();
+    }
     const double n = static_cast<double>(c.part.validCount());
     const auto rms = [&](const metrology::Grid& g) {
       return std::sqrt(c.part.valid.select(g.square(), 0.0).sum() / n);
     };
-    state.counters["B_s"] = tb;
-    state.counters["A_s"] = ta;
-    state.counters["A_over_B"] = ta / tb;
+    state.counters["B_cold_s"] = tb[0];
+    state.counters["A_cold_s"] = ta[0];
+    state.counters["A_over_B_cold"] = ta[0] / tb[0];
+    state.counters["B_s"] = tb[1];
+    state.counters["A_s"] = ta[1];
+    state.counters["A_over_B"] = ta[1] / tb[1];
     state.counters["diff_rel"] = rms(a.removal_m - b.removal_m) / rms(a.removal_m);
-    state.counters["B_exact_points"] = static_cast<double>(b.summary.exact_points);
+    state.counters["B_partial_points"] = static_cast<double>(b.pressure.partial_contact_points);
   }
 }
 BENCHMARK(BM_MidSizeSideBySide)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();

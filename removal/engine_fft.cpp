@@ -71,6 +71,7 @@ class FftEngine {
         kernel_(st.prepared.kernels.front()),
         fft_(st.canvas.ny, st.canvas.nx, options.engine.fft_measure),
         transfer_(detail::plateTransferSpectrum(options.tool, st.canvas)),
+        h_u_(fft_.realBuffer()),
         tilt_(st.prepared.any_tilt) {
     const detail::Canvas& c = st.canvas;
     const PadKernel& k = kernel_;
@@ -97,8 +98,10 @@ class FftEngine {
       moment_x_ = inverse(valid_hat * wx.conjugate() * (inv_n * dA));
       moment_y_ = inverse(valid_hat * wy.conjugate() * (inv_n * dA));
     }
-    tile_min_.setConstant((c.ny + kTile - 1) / kTile, (c.nx + kTile - 1) / kTile,
-                          std::numeric_limits<double>::infinity());
+    const Eigen::Index ty = (c.ny + kTile - 1) / kTile, tx = (c.nx + kTile - 1) / kTile;
+    tile_min_.setConstant(ty, tx, std::numeric_limits<double>::infinity());
+    coarse_min_.setConstant((ty + kCoarse - 1) / kCoarse, (tx + kCoarse - 1) / kCoarse,
+                            std::numeric_limits<double>::infinity());
   }
 
   void runPass(detail::EngineState& st, std::span<const detail::PreparedDwell> dwells) {
@@ -123,7 +126,8 @@ class FftEngine {
   }
 
  private:
-  static constexpr Eigen::Index kTile = 8;
+  static constexpr Eigen::Index kTile = 8;    ///< fine tile side [px]
+  static constexpr Eigen::Index kCoarse = 4;  ///< fine tiles per coarse tile side
 
   /// The plan of an ny × nx box (made on first use; one per distinct slice extent).
   BoxPlan& plan(Eigen::Index ny, Eigen::Index nx) {
@@ -135,12 +139,13 @@ class FftEngine {
     return *slot;
   }
 
-  /// Minimum of h_u over the valid pixels of each kTile × kTile tile meeting `r` (+∞ if none).
+  /// Minimum of h_u over the valid pixels of each kTile × kTile tile meeting `r` (+∞ if none),
+  /// and of each kCoarse × kCoarse group of those tiles.
   void tileMinima(const detail::Canvas& c, const Rect& r) {
     const Eigen::Index ty0 = r.y0 / kTile, ty1 = (r.y0 + r.ny - 1) / kTile;
     const Eigen::Index tx0 = r.x0 / kTile, tx1 = (r.x0 + r.nx - 1) / kTile;
-    tile_min_.block(ty0, tx0, ty1 - ty0 + 1, tx1 - tx0 + 1) =
-        std::numeric_limits<double>::infinity();
+    constexpr double kInf = std::numeric_limits<double>::infinity();
+    tile_min_.block(ty0, tx0, ty1 - ty0 + 1, tx1 - tx0 + 1) = kInf;
     for (Eigen::Index iy = ty0 * kTile; iy < std::min(c.ny, (ty1 + 1) * kTile); ++iy) {
       for (Eigen::Index ix = tx0 * kTile; ix < std::min(c.nx, (tx1 + 1) * kTile); ++ix) {
         if (c.valid(iy, ix) == 0.0) continue;
@@ -148,8 +153,20 @@ class FftEngine {
         m = std::min(m, h_u_(iy, ix));
       }
     }
+    const Eigen::Index cy0 = ty0 / kCoarse, cy1 = ty1 / kCoarse;
+    const Eigen::Index cx0 = tx0 / kCoarse, cx1 = tx1 / kCoarse;
+    coarse_min_.block(cy0, cx0, cy1 - cy0 + 1, cx1 - cx0 + 1) = kInf;
+    for (Eigen::Index ty = ty0; ty <= ty1; ++ty) {
+      for (Eigen::Index tx = tx0; tx <= tx1; ++tx) {
+        double& m = coarse_min_(ty / kCoarse, tx / kCoarse);
+        m = std::min(m, tile_min_(ty, tx));
+      }
+    }
   }
 
+  /// Lower bound of q over the pad pixels of the pixel box [x0, x1] × [y0, y1] (h_u ≥ hmin
+  /// there): base + k_w·hmin + the smallest tilt lever at the box corners; +∞ if no pixel of the
+  /// box is within the pad's reach.
   /// One pixel of the low-pressure tail of a footprint.
   struct TailPixel {
     Eigen::Index iy, ix;
@@ -171,6 +188,25 @@ class FftEngine {
     double base = 0.0;   ///< p0 − k_w⟨h_u⟩ − g·r̄ [Pa]
     double sum_a = 0.0;  ///< Σ χ over valid pixels (A_c/dA)
   };
+
+  /// Lower bound of q over the pad pixels of the pixel box [x0, x1] × [y0, y1] (h_u ≥ hmin
+  /// there): base + k_w·hmin + the smallest tilt lever at the box corners; +∞ if the box has no
+  /// valid pixel (hmin = +∞) or none within the pad's reach.
+  static double boxBound(const PointField& f, const detail::Canvas& c, double reach, double k_w,
+                         double hmin, Eigen::Index x0, Eigen::Index x1, Eigen::Index y0,
+                         Eigen::Index y1) {
+    constexpr double kInf = std::numeric_limits<double>::infinity();
+    if (!std::isfinite(hmin)) return kInf;
+    const double rx0 = (static_cast<double>(x0) - f.centre_px.x()) * c.dx;
+    const double rx1 = (static_cast<double>(x1) - f.centre_px.x()) * c.dx;
+    const double ry0 = (static_cast<double>(y0) - f.centre_px.y()) * c.dy;
+    const double ry1 = (static_cast<double>(y1) - f.centre_px.y()) * c.dy;
+    const double near_x = rx0 > 0 ? rx0 : (rx1 < 0 ? rx1 : 0.0);
+    const double near_y = ry0 > 0 ? ry0 : (ry1 < 0 ? ry1 : 0.0);
+    if (near_x * near_x + near_y * near_y > reach * reach) return kInf;
+    return f.base + k_w * hmin + std::min(f.g.x() * rx0, f.g.x() * rx1) +
+           std::min(f.g.y() * ry0, f.g.y() * ry1);
+  }
 
   /// χ and K of the point's bilinearly blended kernel at canvas pixel (iy, ix).
   void blend(const PointField& f, Eigen::Index iy, Eigen::Index ix, double* a, double* b) const {
@@ -202,30 +238,35 @@ class FftEngine {
     const Eigen::Index bx0 = f.ix0 - k.half_x, bx1 = f.ix0 + 1 + k.half_x;
     const Eigen::Index by0 = f.iy0 - k.half_y, by1 = f.iy0 + 1 + k.half_y;
     const double reach = k.reach_m + 0.5 * (c.dx + c.dy);
+    // Coarse pass (kCoarse·kTile pixels a side): most full-contact points stop here.
+    bool maybe_partial = false;
+    const Eigen::Index coarse = kTile * kCoarse;
+    for (Eigen::Index ty = by0 / coarse; ty <= by1 / coarse && !maybe_partial; ++ty) {
+      const Eigen::Index y0 = std::max(by0, ty * coarse), y1 = std::min(by1, ty * coarse + coarse - 1);
+      for (Eigen::Index tx = bx0 / coarse; tx <= bx1 / coarse; ++tx) {
+        const Eigen::Index x0 = std::max(bx0, tx * coarse);
+        const Eigen::Index x1 = std::min(bx1, tx * coarse + coarse - 1);
+        if (boxBound(f, c, reach, k_w, coarse_min_(ty, tx), x0, x1, y0, y1) < 0.0) {
+          maybe_partial = true;
+          break;
+        }
+      }
+    }
+    *partial = false;
+    if (!maybe_partial) return 0.0;
     boxes_.clear();
     double lowest = std::numeric_limits<double>::infinity();
     for (Eigen::Index ty = by0 / kTile; ty <= by1 / kTile; ++ty) {
       const Eigen::Index y0 = std::max(by0, ty * kTile), y1 = std::min(by1, ty * kTile + kTile - 1);
-      const double ry0 = (static_cast<double>(y0) - f.centre_px.y()) * c.dy;
-      const double ry1 = (static_cast<double>(y1) - f.centre_px.y()) * c.dy;
-      const double near_y = ry0 > 0 ? ry0 : (ry1 < 0 ? ry1 : 0.0);
-      const double lever_y = std::min(f.g.y() * ry0, f.g.y() * ry1);
       for (Eigen::Index tx = bx0 / kTile; tx <= bx1 / kTile; ++tx) {
-        const double hmin = tile_min_(ty, tx);
-        if (!std::isfinite(hmin)) continue;  // no valid pixel
         const Eigen::Index x0 = std::max(bx0, tx * kTile);
         const Eigen::Index x1 = std::min(bx1, tx * kTile + kTile - 1);
-        const double rx0 = (static_cast<double>(x0) - f.centre_px.x()) * c.dx;
-        const double rx1 = (static_cast<double>(x1) - f.centre_px.x()) * c.dx;
-        const double near_x = rx0 > 0 ? rx0 : (rx1 < 0 ? rx1 : 0.0);
-        if (near_x * near_x + near_y * near_y > reach * reach) continue;  // outside the pad
-        const double bound =
-            f.base + k_w * hmin + std::min(f.g.x() * rx0, f.g.x() * rx1) + lever_y;
+        const double bound = boxBound(f, c, reach, k_w, tile_min_(ty, tx), x0, x1, y0, y1);
+        if (!std::isfinite(bound)) continue;
         boxes_.push_back({bound, x0, x1, y0, y1});
         lowest = std::min(lowest, bound);
       }
     }
-    *partial = false;
     if (!(lowest < 0.0)) return 0.0;  // q ≥ 0 on the whole pad: full contact
     tail_.clear();
     std::size_t unscanned = boxes_.size();
@@ -334,7 +375,6 @@ class FftEngine {
     fft_.executeForward();
     fft_.spectrumBuffer() *= transfer_;
     fft_.executeInverse();
-    h_u_ = fft_.realBuffer();
     fft.realBuffer().setZero();
     fft.realBuffer().block(ry, rx, region.ny, region.nx) =
         h_u_.block(region.y0, region.x0, region.ny, region.nx) *
@@ -442,15 +482,15 @@ class FftEngine {
   const PadKernel& kernel_;  ///< the one pad kernel (feed-direction averaged)
   metrology::Fft2d fft_;     ///< canvas-sized plan for the plate filter
   Grid transfer_;            ///< T/N on the canvas half-spectrum
+  Eigen::Map<Grid> h_u_;     ///< T ⊛ h of the held surface: fft_'s real buffer (canvas)
   bool tilt_;
   std::map<std::pair<Eigen::Index, Eigen::Index>, std::unique_ptr<BoxPlan>> plans_;
   ComplexGrid acc_;
   Grid area_;                 ///< A(g) = Σ valid·χ(· − g)·dA (canvas)
   Grid moment_x_, moment_y_;  ///< Σ valid·ρ·χ(· − g)·dA (canvas)
-  Grid h_u_;                  ///< T ⊛ h of the held surface (canvas)
   Grid mean_field_;           ///< M on the slice's box
   Grid conv_;                 ///< the slice's removal on its region
-  Grid tile_min_;
+  Grid tile_min_, coarse_min_;  ///< h_u minima per fine / coarse tile
   Grid d_w_, d_t_, d_gx_, d_gy_, correction_;  ///< on the slice's box
   std::vector<TileBox> boxes_;
   std::vector<TailPixel> tail_;
