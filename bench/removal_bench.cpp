@@ -3,7 +3,8 @@
 //    experiments/configs/exp1.toml ([tool]: Φ40 pad, 200 rpm, k_w 2e10 Pa/m, D_b 0.13 N·m,
 //    spring 3.14 N/mm × 2 mm, not gimballed, default 1 MPa × 10 mm backing; [process]: k_p
 //    1.5e-12 m²/N, 10 mm/s, 8 mm pitch, 0.5 mm step, 12 passes, 20 mm overrun, alternating x/y
-//    rasters; [engine]: 4 lines per slice, no snapshots), with path errors of the size the robot
+//    rasters; [engine]: 4 lines per slice, no snapshots; also with FFTW_MEASURE and with 8 lines
+//    per slice), with path errors of the size the robot
 //    leaves (normal 0.3 mm + gradient, lateral 0.2 mm, tilt ≈ 1 mrad rms) — target < 10 s;
 //  - engine B vs engine A side by side on the same mid-size case (Φ60 part, 0.25 mm grid,
 //    Φ20 pad, 2 passes, path errors with tilt) — target B ≥ 20× faster; BM_MidSizeSideBySide
@@ -89,6 +90,7 @@ void setCounters(benchmark::State& state, const SimulationResult& r) {
 void BM_ExperimentIGroup_EngineB(benchmark::State& state) {
   Case c = experimentIGroup();
   c.options.engine.fft_measure = state.range(0) != 0;
+  c.options.engine.lines_per_slice = static_cast<int>(state.range(1));
   for (auto _ : state) {
     const SimulationResult r = simulate(c.options, c.part, c.path, c.errors);
     benchmark::DoNotOptimize(r.removal_m.data());
@@ -97,7 +99,12 @@ void BM_ExperimentIGroup_EngineB(benchmark::State& state) {
     state.counters["final_rms_nm"] = r.summary.passes.back().surface_rms_m * 1e9;
   }
 }
-BENCHMARK(BM_ExperimentIGroup_EngineB)->Arg(0)->Arg(1)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+// Args: FFTW_MEASURE (0/1), raster lines per slice (4 = exp1.toml's [engine], 8 = the default).
+BENCHMARK(BM_ExperimentIGroup_EngineB)
+    ->Args({0, 4})
+    ->Args({1, 4})
+    ->Args({0, 8})
+    ->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 
 Case midSizeCase() {
   Case c;
