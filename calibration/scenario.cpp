@@ -51,8 +51,6 @@ constexpr double kGearHarmonics[] = {1.0, 2.0};
 // Laser tracker: isotropic Gaussian noise per axis (API Radian class: ±15 µm + 6 µm/m MPE, at
 // 2–4 m range σ ≈ 15 µm).
 constexpr double kTrackerNoise = 0.015 * kMm;
-// Reflector 150 mm out on axis 6 (nest on the smoothing device in place of the tool).
-constexpr double kSmrOffset = 0.150;
 
 enum class Kind { kPaper, kGeometricOnly };
 
@@ -111,6 +109,9 @@ bool ScenarioOptions::IsValid(std::string* error) const {
   }
   if (!(workspace.min_m.array() < workspace.max_m.array()).all()) {
     return fail("ScenarioOptions.workspace: min_m must be below max_m on every axis");
+  }
+  if (!flange_p_smr_m.allFinite()) {
+    return fail("ScenarioOptions.flange_p_smr_m must be finite");
   }
   return true;
 }
@@ -176,7 +177,7 @@ PaperScenario makeScenario(const ScenarioOptions& options) {
   s.workspace = options.workspace;
   s.nominal = km::tx200();
   s.flange_T_smr = km::Pose::Identity();
-  s.flange_T_smr.translation() = Eigen::Vector3d(0.0, 0.0, kSmrOffset);
+  s.flange_T_smr.translation() = options.flange_p_smr_m;  // default: Tz(150 mm) on axis 6
   s.nominal.flange_T_tool = s.flange_T_smr;
   // Tracker 3.2 m in front-right of the robot, levelled to 0.3°, turned to face it.
   s.world_T_tracker = km::Pose::Identity();

@@ -18,7 +18,8 @@
 //
 // Frames: world = robot base (the TX200 stands at the world origin, z up). The tracker stands at
 // world_T_tracker; measurements are SMR centres in the tracker frame. The SMR sits on axis 6,
-// flange_T_smr = Tz(150 mm) (a nest on the smoothing device in place of the tool, paper §2).
+// flange_T_smr = Tz(150 mm) by default (a nest on the smoothing device in place of the tool,
+// paper §2; ScenarioOptions::flange_p_smr_m moves it).
 //
 // Workspace box (paper §3.2.1: 1400 × 2000 × 900 mm; Fig 3 shows it in front of the robot): in the
 // base frame x ∈ [300, 1700] mm (reach direction), y ∈ [−1000, 1000] mm, z ∈ [200, 1100] mm (the
@@ -52,6 +53,12 @@ struct ScenarioOptions {
   double max_tilt_rad = 0.5235987755982988;  ///< tool axis within 30° of down (our choice:
                                              ///< orientation spread that keeps J5 off its limits)
   WorkspaceBox workspace;               ///< where the TCP is sampled (see above)
+  /// Reflector (SMR) centre in the flange frame [m], finite. Default: the nest 150 mm out on
+  /// axis 6. (0, 0, 0.25) puts it at the contact point of toolpath::Placement's default smoothing
+  /// tool (paper §2: "the SMR replaces the smoothing tool"), so the calibration is fitted where
+  /// the path is run. Only the sampled poses depend on it (the TCP in the box is the SMR); the
+  /// error, gear and noise draws do not.
+  Eigen::Vector3d flange_p_smr_m{0.0, 0.0, 0.150};
   bool IsValid(std::string* error) const;
 };
 

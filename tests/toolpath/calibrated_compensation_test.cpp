@@ -1,71 +1,246 @@
 // Compensation with models identified by the calibration module from the paper_tx200 scenario's
 // tracker data (the toolpath library itself never sees calibration; only this test links it).
+//
+// Where the reflector sits matters. Position-only data of one SMR on axis 6 cannot tell Δa5 from
+// Δθ5 nor Δd5 from Δα5 (their Jacobian columns are collinear, ratio d6 + L_smr): the calibration
+// keeps the angles and folds the offsets into them. The model is right at the SMR but the flange
+// orientation is off by ≈ Δa5/(d6 + L), Δd5/(d6 + L), a tilt that a longer tool turns into
+// position error. So (paper §2: "the SMR replaces the smoothing tool") the compensation test
+// calibrates with the SMR at the tool's contact point, and the tilt test shows that a second SMR
+// on the tool observes the orientation.
 
 #include "calibration/identifier.hpp"
 #include "calibration/problem.hpp"
 #include "calibration/scenario.hpp"
+#include "kinematics/forward_kinematics.hpp"
+#include "kinematics/jacobians.hpp"
 #include "toolpath/execution.hpp"
 #include "toolpath/raster.hpp"
 
 #include <catch2/catch.hpp>
 
+#include <Eigen/SVD>
+
+#include <random>
+
 namespace calib = smoothsim::calibration;
 namespace kin = smoothsim::kinematics;
 namespace tp = smoothsim::toolpath;
 
-TEST_CASE("compensation with the best identified model: path error over the part vs the "
-          "calibration's workspace gain",
-          "[execution][calibration]") {
-  const calib::PaperScenario scenario = calib::makeScenario();
-  // The paper's case: 120 training poses (80 % of 150); every other pose measures the workspace.
-  const calib::MeasurementSet train(scenario.measurements.begin(), scenario.measurements.begin() + 120);
-  const calib::MeasurementSet test(scenario.measurements.begin() + 120, scenario.measurements.end());
-  const calib::CalibrationProblem problem(scenario.trackerNominal(), train, test);
-  Eigen::VectorXd x = Eigen::VectorXd::Zero(problem.numParameters());
-  const calib::Summary summary = calib::solve(calib::defaultOptions("CILM"), problem, &x);
-  REQUIRE(summary.converged());
-  const double workspace_gain =
-      problem.testRmse(Eigen::VectorXd::Zero(problem.numParameters())) / problem.testRmse(x);
+namespace {
 
+// The Exp I part on a coarse raster (741 points, 10 mm pitch, 5 mm step; statistics over the
+// points inside the Φ150 aperture).
+tp::Path coarseExpI() {
   tp::RasterOptions raster;
   raster.pitch_m = 10e-3;
   raster.step_m = 5e-3;
-  const tp::Path path = tp::rasterPath(tp::experimentAsphere("I"), raster);
-  const auto run = [&](double tool_length_m) {
-    tp::Placement placement;
-    placement.flange_T_tool.translation().z() = tool_length_m;
-    const kin::Pose& smr = scenario.flange_T_smr;
-    const kin::RobotModel controller = tp::mountTool(scenario.nominal, smr, placement.flange_T_tool);
-    kin::PerturbedRobot robot = scenario.truth;
-    robot.geometric = tp::mountTool(robot.geometric, smr, placement.flange_T_tool);
-    const kin::RobotModel identified = tp::mountTool(
-        problem.applyJointErrors(scenario.nominal, x), smr, placement.flange_T_tool);
-    const tp::Execution bc = tp::executePath(path, placement, controller, robot);
-    const tp::Execution comp =
-        tp::executeCompensatedPath(path, placement, controller, identified, robot);
-    REQUIRE(bc.summary.n_failed == 0);
-    REQUIRE(comp.summary.n_failed == 0);
-    return std::pair{tp::pathErrorStatistics(path, bc), tp::pathErrorStatistics(path, comp)};
-  };
-  // The reflector's point (150 mm) and the smoothing tool's contact point (250 mm).
-  const auto [bc_smr, comp_smr] = run(scenario.flange_T_smr.translation().z());
-  const auto [bc_tool, comp_tool] = run(0.25);
-  const double gain_smr = bc_smr.position_rms_m / comp_smr.position_rms_m;
-  const double gain_tool = bc_tool.position_rms_m / comp_tool.position_rms_m;
-  const double gain_en = bc_tool.en_rms_m / comp_tool.en_rms_m;
-  INFO("workspace RMSE gain " << workspace_gain << "; path position-rms gain over the part: "
-       << gain_smr << " at the SMR point, " << gain_tool << " at the 250 mm tool (e_n: " << gain_en
-       << "); tilt rms BC " << bc_tool.tilt_rms_rad * 1e3 << " mrad, CILM "
-       << comp_tool.tilt_rms_rad * 1e3 << " mrad");
-  // Measured here (scenario defaults, 2026-12-14): workspace RMSE 3.05× lower after CILM; over the
-  // Exp I part the position rms falls 3.05× at the SMR point, the calibrated point, but only
-  // 2.33× at the 250 mm tool contact point (e_n alone 3.74×). Position-only identification leaves
-  // the tool orientation off (tilt rms 0.94 → 1.48 mrad), invisible at the reflector, and the
-  // extra 100 mm of tool turns it into in-plane error. So the part gains the workspace factor only
-  // at the calibrated point; the checks encode exactly that.
-  CHECK(gain_smr > 0.8 * workspace_gain);
-  CHECK(gain_tool > 2.0);
-  CHECK(gain_tool < gain_smr);  // the longer lever arm of the orientation error
-  CHECK(gain_en > workspace_gain);
-  CHECK(comp_tool.tilt_rms_rad > bc_tool.tilt_rms_rad);  // position-only calibration
+  return tp::rasterPath(tp::experimentAsphere("I"), raster);
+}
+
+calib::PaperScenario scenarioWithSmrAt(double smr_z_m) {
+  calib::ScenarioOptions options;
+  options.flange_p_smr_m = Eigen::Vector3d(0.0, 0.0, smr_z_m);
+  return calib::makeScenario(options);
+}
+
+// The paper's case: 120 training poses (80 % of 150); the other 1380 poses measure the workspace.
+calib::CalibrationProblem paperCase(const calib::PaperScenario& s) {
+  const calib::MeasurementSet train(s.measurements.begin(), s.measurements.begin() + 120);
+  const calib::MeasurementSet test(s.measurements.begin() + 120, s.measurements.end());
+  return calib::CalibrationProblem(s.trackerNominal(), train, test);
+}
+
+struct Identified {
+  std::string method;
+  Eigen::VectorXd x;
+  double workspace_gain = 0.0;  // BC test RMSE / identified test RMSE
+};
+
+Identified identify(const calib::CalibrationProblem& problem, const std::string& method) {
+  Identified out{method, Eigen::VectorXd::Zero(problem.numParameters()), 0.0};
+  const calib::Summary summary = calib::solve(calib::defaultOptions(method), problem, &out.x);
+  REQUIRE(summary.converged());
+  out.workspace_gain =
+      problem.testRmse(Eigen::VectorXd::Zero(problem.numParameters())) / problem.testRmse(out.x);
+  return out;
+}
+
+struct PartErrors {
+  tp::PathErrorStatistics bc, comp;
+  [[nodiscard]] double gain() const { return bc.position_rms_m / comp.position_rms_m; }
+};
+
+// BC and compensated execution of `path` with the smoothing tool `tool_length_m` out on the
+// flange; every model calibrated with the scenario's SMR and then given the tool (mountTool).
+PartErrors runPart(const tp::Path& path, const calib::PaperScenario& s,
+                   const kin::RobotModel& identified_smr, double tool_length_m) {
+  tp::Placement placement;
+  placement.flange_T_tool.translation().z() = tool_length_m;
+  const kin::Pose& smr = s.flange_T_smr;
+  const kin::RobotModel controller = tp::mountTool(s.nominal, smr, placement.flange_T_tool);
+  kin::PerturbedRobot robot = s.truth;
+  robot.geometric = tp::mountTool(robot.geometric, smr, placement.flange_T_tool);
+  const kin::RobotModel identified = tp::mountTool(identified_smr, smr, placement.flange_T_tool);
+  const tp::Execution bc = tp::executePath(path, placement, controller, robot);
+  const tp::Execution comp =
+      tp::executeCompensatedPath(path, placement, controller, identified, robot);
+  REQUIRE(bc.summary.n_failed == 0);
+  REQUIRE(comp.summary.n_failed == 0);
+  return {tp::pathErrorStatistics(path, bc), tp::pathErrorStatistics(path, comp)};
+}
+
+// Layout entries a position-only calibration can carry (kinematics/parameters.hpp): the DH errors
+// and the Hayati β2, without the exactly redundant Δd2 (≡ Δd3 with β2) and Δθ6 (spin about the
+// tool axis, moves no reflector on it) — the same choice as calibration::ParameterMask::Paper().
+std::vector<int> jointCandidates(const kin::RobotModel& nominal) {
+  std::vector<int> out;
+  for (int i = 0; i < kin::param::kBeta; ++i) {
+    if (i != kin::param::kD + 1 && i != kin::param::kTheta + 5) out.push_back(i);
+  }
+  for (int j = 0; j < kin::kNumJoints; ++j) {
+    if (nominal.joints[static_cast<std::size_t>(j)].hayati) out.push_back(kin::param::kBeta + j);
+  }
+  return out;
+}
+
+// Gauss–Newton on the world-frame positions of several reflectors per pose: column-scaled,
+// truncated-SVD steps (relative singular values below 1e-3 are dropped: the collinear pairs).
+// Returns the identified layout error δ (model = perturbed(nominal, δ)) and the rank used.
+std::pair<kin::ParamVector, int> identifyWithReflectors(
+    const kin::RobotModel& nominal, const std::vector<kin::JointVector>& qs,
+    const std::vector<Eigen::Vector3d>& reflectors,
+    const std::vector<std::vector<Eigen::Vector3d>>& measured) {
+  const std::vector<int> cols = jointCandidates(nominal);
+  const auto n_cols = static_cast<Eigen::Index>(cols.size());
+  kin::ParamVector delta = kin::ParamVector::Zero();
+  int rank = 0;
+  for (int iteration = 0; iteration < 6; ++iteration) {
+    const auto rows = static_cast<Eigen::Index>(3 * qs.size() * reflectors.size());
+    Eigen::MatrixXd J(rows, n_cols);
+    Eigen::VectorXd r(rows);
+    Eigen::Index row = 0;
+    for (std::size_t k = 0; k < reflectors.size(); ++k) {
+      kin::RobotModel model = nominal;
+      model.flange_T_tool = kin::Pose::Identity();
+      model.flange_T_tool.translation() = reflectors[k];
+      model = kin::perturbed(model, delta);
+      for (std::size_t i = 0; i < qs.size(); ++i, row += 3) {
+        r.segment<3>(row) = kin::toolPosition(model, qs[i]) - measured[k][i];
+        const kin::PositionParamJacobian Jp = kin::positionParameterJacobian(model, qs[i]);
+        for (Eigen::Index c = 0; c < n_cols; ++c) J.col(c).segment<3>(row) = Jp.col(cols[static_cast<std::size_t>(c)]);
+      }
+    }
+    const Eigen::VectorXd scale = J.colwise().norm().cwiseInverse().transpose();
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(J * scale.asDiagonal(),
+                                          Eigen::ComputeThinU | Eigen::ComputeThinV);
+    svd.setThreshold(1e-3);
+    rank = static_cast<int>(svd.rank());
+    const Eigen::VectorXd step = scale.asDiagonal() * svd.solve(r);
+    for (Eigen::Index c = 0; c < n_cols; ++c) delta[cols[static_cast<std::size_t>(c)]] -= step[c];
+  }
+  return {delta, rank};
+}
+
+}  // namespace
+
+TEST_CASE("compensation with the best identified model reduces the rms path error over the part "
+          "by at least the calibration's workspace factor",
+          "[execution][calibration]") {
+  // The SMR replaces the smoothing tool (paper §2): calibrated at the 250 mm contact point.
+  constexpr double kTool = 0.25;
+  const calib::PaperScenario scenario = scenarioWithSmrAt(kTool);
+  const calib::CalibrationProblem problem = paperCase(scenario);
+  Identified best{"", {}, 0.0};
+  for (const char* method : {"LM", "ILM", "CILM"}) {
+    Identified m = identify(problem, method);
+    if (m.workspace_gain > best.workspace_gain) best = std::move(m);
+  }
+  const tp::Path path = coarseExpI();
+  const PartErrors part =
+      runPart(path, scenario, problem.applyJointErrors(scenario.nominal, best.x), kTool);
+  INFO("best " << best.method << ": workspace RMSE gain " << best.workspace_gain
+       << ", position rms over the part " << part.bc.position_rms_m * 1e3 << " -> "
+       << part.comp.position_rms_m * 1e3 << " mm (gain " << part.gain() << "), e_n rms "
+       << part.bc.en_rms_m * 1e3 << " -> " << part.comp.en_rms_m * 1e3 << " mm");
+  // Measured (scenario defaults but the SMR at 250 mm, 2026-12-14): best = CILM, workspace test
+  // RMSE 0.996 → 0.309 mm (3.23×); over the Exp I aperture the position rms 0.863 → 0.241 mm
+  // (3.58×), e_n rms 0.506 → 0.141 mm. The part (at x = 1.2 m, tool down) is easier than the
+  // whole 1400 × 2000 × 900 mm box with ±30° tool tilts the workspace factor averages over.
+  CHECK(part.gain() >= best.workspace_gain);
+  CHECK(part.comp.en_rms_m < part.bc.en_rms_m / best.workspace_gain);
+}
+
+TEST_CASE("an SMR short of the tool contact point loses gain at the tool by the lever arm",
+          "[execution][calibration]") {
+  // The default scenario: SMR 150 mm out, the smoothing tool's contact point at 250 mm.
+  const calib::PaperScenario scenario = calib::makeScenario();
+  const calib::CalibrationProblem problem = paperCase(scenario);
+  const Identified cilm = identify(problem, "CILM");
+  const kin::RobotModel model = problem.applyJointErrors(scenario.nominal, cilm.x);
+  const tp::Path path = coarseExpI();
+  const PartErrors at_smr = runPart(path, scenario, model, scenario.flange_T_smr.translation().z());
+  const PartErrors at_tool = runPart(path, scenario, model, 0.25);
+  INFO("workspace gain " << cilm.workspace_gain << "; part gain at the SMR point "
+       << at_smr.gain() << ", at the 250 mm tool " << at_tool.gain());
+  // Measured (defaults, 2026-12-14): workspace 3.05×; over the part 3.05× at the SMR point but
+  // 2.33× at the tool (e_t rms 0.345 mm vs 0.195 mm when calibrated at the tool, first test).
+  CHECK(at_smr.gain() > 0.9 * cilm.workspace_gain);
+  CHECK(at_tool.gain() < 0.85 * at_smr.gain());
+  CHECK(at_tool.gain() > 2.0);
+}
+
+TEST_CASE("one SMR leaves the tool tilt unobserved; a second SMR on the tool observes it",
+          "[execution][calibration]") {
+  constexpr double kTool = 0.25;
+  const calib::PaperScenario scenario = scenarioWithSmrAt(kTool);
+  const calib::CalibrationProblem problem = paperCase(scenario);
+  // The calibration module reports the two collinear pairs and merges the offsets into the angles.
+  int merged_wrist_offsets = 0;
+  for (const calib::ParameterReport& e : problem.identifiability().parameters) {
+    if ((e.index == kin::param::kA + 4 || e.index == kin::param::kD + 4) &&
+        e.status == calib::ParameterStatus::kMerged) {
+      ++merged_wrist_offsets;
+    }
+  }
+  CHECK(merged_wrist_offsets == 2);
+  const tp::Path path = coarseExpI();
+  const Identified cilm = identify(problem, "CILM");
+  const PartErrors one =
+      runPart(path, scenario, problem.applyJointErrors(scenario.nominal, cilm.x), kTool);
+  const PartErrors truth = runPart(path, scenario, scenario.truth.geometric, kTool);
+
+  // A second nest on the tool, 100 mm up its axis, measured at the same 120 training poses
+  // (true robot, same tracker noise, world frame).
+  const std::vector<Eigen::Vector3d> reflectors = {{0.0, 0.0, kTool}, {0.0, 0.0, kTool - 0.1}};
+  std::vector<kin::JointVector> qs;
+  for (int i = 0; i < 120; ++i) qs.push_back(scenario.measurements[static_cast<std::size_t>(i)].q_rad);
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> noise(0.0, scenario.tracker_noise_m);
+  std::vector<std::vector<Eigen::Vector3d>> measured(reflectors.size());
+  for (std::size_t k = 0; k < reflectors.size(); ++k) {
+    for (const kin::JointVector& q : qs) {
+      const kin::Pose world_T_flange = kin::toolPose(scenario.truth, q) * scenario.flange_T_smr.inverse();
+      measured[k].push_back(world_T_flange * reflectors[k] +
+                            Eigen::Vector3d(noise(rng), noise(rng), noise(rng)));
+    }
+  }
+  const int rank_one =
+      identifyWithReflectors(scenario.nominal, qs, {reflectors[0]}, {measured[0]}).second;
+  const auto [delta_two, rank_two] = identifyWithReflectors(scenario.nominal, qs, reflectors, measured);
+  const PartErrors two = runPart(path, scenario, kin::perturbed(scenario.nominal, delta_two), kTool);
+  INFO("tilt rms over the part [mrad]: BC " << one.bc.tilt_rms_rad * 1e3 << ", CILM one SMR "
+       << one.comp.tilt_rms_rad * 1e3 << ", two SMRs " << two.comp.tilt_rms_rad * 1e3
+       << ", true geometry " << truth.comp.tilt_rms_rad * 1e3 << "; position gain one SMR "
+       << one.gain() << ", two SMRs " << two.gain() << "; rank " << rank_one << " -> " << rank_two);
+  // Measured (2026-12-14): tilt rms BC 0.94 mrad, CILM with one SMR 1.19 mrad (worse than BC:
+  // true Δa5 = 0.19 mm and Δd5 = 0.37 mm become angles, ≈ 0.4 and 0.8 mrad over d6 + L = 444 mm),
+  // two SMRs 0.20 mrad, true geometry 0.16 mrad (the non-geometric part: compliance, gears);
+  // rank 21 → 23; position gain 3.58× (CILM, one SMR) and 3.50× (two SMRs).
+  CHECK(rank_one == problem.numParameters());  // the calibration module's reduction
+  CHECK(rank_two == rank_one + 2);             // the two wrist pairs separate
+  CHECK(one.comp.tilt_rms_rad > one.bc.tilt_rms_rad);
+  CHECK(two.comp.tilt_rms_rad < 0.3 * one.bc.tilt_rms_rad);
+  CHECK(two.comp.tilt_rms_rad < 1.5 * truth.comp.tilt_rms_rad);
+  CHECK(two.gain() > 3.0);
 }
