@@ -1,10 +1,11 @@
 // `smoothsim toolpath`: the smoothing path of one experiment run through the simulated TX200, before
 // compensation (BC) and compensated with identified models (paper §4.1, Fig 7–9).
 //
-// Pipeline: calibration scenario "paper_tx200" (the true robot, tracker data) → for each
-// compensated group, identify the robot from a seeded 120-pose training draw with the group's method
-// (evaluated on the remaining poses: the workspace RMSE) → raster path over the experiment's
-// asphere → execution (toolpath/execution.hpp) → statistics, HDF5, figures, JSON.
+// Pipeline: calibration scenario "paper_tx200" (the true robot, tracker data) with the SMR at the
+// smoothing tool's contact point (paper §2: the SMR replaces the tool; --smr_offset_mm moves it) →
+// for each compensated group, identify the robot from a seeded 120-pose training draw with the
+// group's method (evaluated on the remaining poses: the workspace RMSE) → raster path over the
+// experiment's asphere → execution (toolpath/execution.hpp) → statistics, HDF5, figures, JSON.
 // Thin by design: every number comes from the core modules; this file only wires and writes.
 
 #include <hdf5.h>
@@ -72,6 +73,7 @@ struct Args {
   int passes = 1;
   std::string part_position_mm;  // empty: toolpath::Placement's default
   double tool_length_mm = 250.0;
+  double smr_offset_mm = 0.0;  // 0: at the tool contact point (tool_length_mm)
   bool tool_x_along_feed = false;
   std::uint64_t seed = calib::ScenarioOptions{}.seed;
   int train_samples = 120;
@@ -382,9 +384,11 @@ void writeFig8(const fs::path& dir, const tp::Path& path, const std::vector<Grou
 }
 
 // Fig 9: a map of one error quantity over the part: every in-aperture dwell point of pass 0 fills
-// its raster cell (step × pitch), viridis colours over [lo, hi] µm, a colour bar.
+// its raster cell (step × pitch), viridis colours over [lo, hi] (SI), a colour bar labelled in
+// `unit` (value × unit_per_si).
 void writeErrorMap(const fs::path& file, const tp::Path& path, const std::vector<double>& value_m,
-                   double lo_m, double hi_m, const std::string& title) {
+                   double lo_m, double hi_m, const std::string& title, double unit_per_si,
+                   const char* unit) {
   const int map_px = 720, margin = 50, bar_w = 24, width = map_px + 2 * margin + 140;
   const int height = map_px + 2 * margin;
   cv::Mat image(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
@@ -431,7 +435,7 @@ void writeErrorMap(const fs::path& file, const tp::Path& path, const std::vector
     const double v = hi_m - (hi_m - lo_m) * t / 4.0;
     const int y = bar_top + static_cast<int>(std::lround((bar_h - 1.0) * t / 4.0));
     cv::line(image, {bar_x + bar_w, y}, {bar_x + bar_w + 5, y}, cv::Scalar(0, 0, 0));
-    cv::putText(image, fmt::format("{:.1f} um", v * 1e6), {bar_x + bar_w + 8, y + 5},
+    cv::putText(image, fmt::format("{:.1f} {}", v * unit_per_si, unit), {bar_x + bar_w + 8, y + 5},
                 cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
   }
   // Scale bar: 20 mm.
@@ -444,20 +448,35 @@ void writeErrorMap(const fs::path& file, const tp::Path& path, const std::vector
   }
 }
 
-// Fig 9: e_n and |e_t| maps of every group, one colour range per quantity shared by all groups
-// (so the maps compare directly).
+// Fig 9: e_n and |e_t| maps of every group (the paper's), plus the tool-axis tilt |δθ| (it drives
+// the pad's pressure gradient); one colour range per quantity shared by all groups (so the maps
+// compare directly).
 std::vector<std::string> writeFig9(const fs::path& dir, const tp::Path& path,
                                    const std::vector<GroupRun>& runs,
                                    const std::string& experiment) {
+  enum class Quantity { kNormal, kInPlane, kTilt };
+  struct Map {
+    Quantity quantity;
+    const char* key;
+    const char* label;
+    double unit_per_si;
+    const char* unit;
+  };
   std::vector<std::string> files;
-  for (const bool normal : {true, false}) {
+  for (const Map& map : {Map{Quantity::kNormal, "en", "e_n", 1e6, "um"},
+                         Map{Quantity::kInPlane, "et", "|e_t|", 1e6, "um"},
+                         Map{Quantity::kTilt, "tilt", "tool-axis tilt", 1e3, "mrad"}}) {
     std::vector<std::vector<double>> values;
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
     for (const GroupRun& run : runs) {
       std::vector<double> v;
       for (std::size_t i = 0; i < path.points.size(); ++i) {
         const tp::PathError& e = run.execution.points[i].error;
-        v.push_back(normal ? e.normal_m : std::hypot(e.along_m, e.across_m));
+        switch (map.quantity) {
+          case Quantity::kNormal: v.push_back(e.normal_m); break;
+          case Quantity::kInPlane: v.push_back(std::hypot(e.along_m, e.across_m)); break;
+          case Quantity::kTilt: v.push_back(std::hypot(e.tilt_along_rad, e.tilt_across_rad)); break;
+        }
         if (path.points[i].in_aperture && path.points[i].pass == 0) {
           lo = std::min(lo, v.back());
           hi = std::max(hi, v.back());
@@ -466,10 +485,10 @@ std::vector<std::string> writeFig9(const fs::path& dir, const tp::Path& path,
       values.push_back(std::move(v));
     }
     for (std::size_t g = 0; g < runs.size(); ++g) {
-      const std::string name = fmt::format("fig9_{}_{}.png", normal ? "en" : "et", runs[g].name);
+      const std::string name = fmt::format("fig9_{}_{}.png", map.key, runs[g].name);
       const std::string title = fmt::format("Exp {} {}: {} at the dwell points", experiment,
-                                            runs[g].name, normal ? "e_n" : "|e_t|");
-      writeErrorMap(dir / name, path, values[g], lo, hi, title);
+                                            runs[g].name, map.label);
+      writeErrorMap(dir / name, path, values[g], lo, hi, title, map.unit_per_si, map.unit);
       files.push_back(name);
     }
   }
@@ -542,8 +561,14 @@ void run(const Args& a) {
 
   const tp::Path path = tp::rasterPath(part, raster);
 
+  if (!(a.smr_offset_mm >= 0.0)) {
+    throw std::invalid_argument(fmt::format(
+        "--smr_offset_mm {}: expected >= 0 (0 = at the tool contact point)", a.smr_offset_mm));
+  }
+  const double smr_offset_mm = a.smr_offset_mm > 0.0 ? a.smr_offset_mm : a.tool_length_mm;
   calib::ScenarioOptions scenario_options;
   scenario_options.seed = a.seed;
+  scenario_options.flange_p_smr_m = Eigen::Vector3d(0.0, 0.0, smr_offset_mm * 1e-3);
   Calibration cal{calib::makeScenario(scenario_options), std::nullopt, {}, {}};
   drawSplit(cal, a.train_samples, a.calibration_seed);
   const kin::Pose& smr = cal.scenario.flange_T_smr;
@@ -595,6 +620,7 @@ void run(const Args& a) {
       {"placement", {{"part_position_mm", {part_position_mm.x(), part_position_mm.y(), part_position_mm.z()}}, {"tool_length_mm", a.tool_length_mm},
                      {"tool_x_along_feed", placement.tool_x_along_feed}}},
       {"calibration", {{"scenario", cal.scenario.name}, {"scenario_seed", a.seed},
+                       {"smr_offset_mm", smr_offset_mm},
                        {"train_samples", a.train_samples},
                        {"calibration_seed", a.calibration_seed},
                        {"workspace_poses", static_cast<int>(cal.test.size())}}},
@@ -652,9 +678,10 @@ void run(const Args& a) {
     printJson(result);
     return;
   }
-  std::printf("Exp %s: %zu dwell points (%d in the aperture), process time %.1f s\n",
+  std::printf("Exp %s: %zu dwell points (%d in the aperture), process time %.1f s; tool %.0f mm, "
+              "calibrated with the SMR %.0f mm out on the flange\n",
               experiment.c_str(), path.points.size(), runs.front().stats.n_points,
-              tp::processTime(path));
+              tp::processTime(path), a.tool_length_mm, smr_offset_mm);
   std::printf("%-6s %-14s %10s %10s %10s %10s %12s %12s\n", "group", "model", "en_rms_mm",
               "en_max_mm", "et_rms_mm", "tilt_mrad", "pos_rms_mm", "ws_rmse_mm");
   for (const GroupRun& r : runs) {
@@ -676,8 +703,9 @@ void addToolpathCommand(CLI::App& parent) {
   CLI::App* cmd = parent.add_subcommand(
       "toolpath",
       "Run the raster smoothing path of Experiment I, II or III through the simulated TX200 "
-      "(calibration scenario paper_tx200): before compensation and compensated with identified "
-      "models (paper §4.1, Fig 7-9). Writes toolpath.h5, fig7_*/fig8_*/fig9_* PNGs and "
+      "(calibration scenario paper_tx200, tracker SMR at the tool contact point): before "
+      "compensation and compensated with identified models (paper §4.1, Fig 7-9). Writes "
+      "toolpath.h5, fig7_*/fig8_*/fig9_* PNGs (fig9: e_n, |e_t| and tool-axis tilt maps) and "
       "toolpath.json to --out; prints error statistics over the clear aperture.");
   cmd->add_option("--experiment", args->experiment, "Experiment: I, II or III (asphere preset)")
       ->required()
@@ -708,6 +736,13 @@ void addToolpathCommand(CLI::App& parent) {
                   "the calibrated workspace, one wrist branch over the whole part)");
   cmd->add_option("--tool_length_mm", args->tool_length_mm,
                   "Flange to pad contact point along the flange axis [mm]")
+      ->capture_default_str();
+  cmd->add_option("--smr_offset_mm", args->smr_offset_mm,
+                  "Reflector (SMR) on the flange axis while the tracker calibrates the robot [mm]; "
+                  "0 (default): at the tool contact point, --tool_length_mm (paper §2: the SMR "
+                  "replaces the smoothing tool); 150: the calibration scenario's own nest, 100 mm "
+                  "short of the default tool (position-only data then leaves the orientation "
+                  "error that the extra lever arm turns into path error)")
       ->capture_default_str();
   cmd->add_flag("--tool_x_along_feed", args->tool_x_along_feed,
                 "Turn the tool x axis with the feed on backward lines (J6 turns 180 deg at every "

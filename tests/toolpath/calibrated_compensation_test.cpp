@@ -11,6 +11,7 @@
 
 #include "calibration/identifier.hpp"
 #include "calibration/problem.hpp"
+#include "calibration/random.hpp"
 #include "calibration/scenario.hpp"
 #include "kinematics/forward_kinematics.hpp"
 #include "kinematics/jacobians.hpp"
@@ -21,7 +22,7 @@
 
 #include <Eigen/SVD>
 
-#include <random>
+#include <numeric>
 
 namespace calib = smoothsim::calibration;
 namespace kin = smoothsim::kinematics;
@@ -44,10 +45,27 @@ calib::PaperScenario scenarioWithSmrAt(double smr_z_m) {
   return calib::makeScenario(options);
 }
 
-// The paper's case: 120 training poses (80 % of 150); the other 1380 poses measure the workspace.
+// The paper's case: 120 training poses (80 % of 150), the first 120 of the scenario as in the
+// experiments pipeline; the other 1380 poses measure the workspace.
 calib::CalibrationProblem paperCase(const calib::PaperScenario& s) {
   const calib::MeasurementSet train(s.measurements.begin(), s.measurements.begin() + 120);
   const calib::MeasurementSet test(s.measurements.begin() + 120, s.measurements.end());
+  return calib::CalibrationProblem(s.trackerNominal(), train, test);
+}
+
+// 120 random training poses, the rest as test: the draw of `smoothsim toolpath
+// --calibration_seed seed` (partial Fisher–Yates with calibration::Rng).
+calib::CalibrationProblem randomCase(const calib::PaperScenario& s, std::uint64_t seed) {
+  std::vector<std::size_t> order(s.measurements.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  calib::Rng rng(seed);
+  for (std::size_t i = 0; i < 120; ++i) {
+    std::swap(order[i], order[i + rng.index(order.size() - i)]);
+  }
+  calib::MeasurementSet train, test;
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    (i < 120 ? train : test).push_back(s.measurements[order[i]]);
+  }
   return calib::CalibrationProblem(s.trackerNominal(), train, test);
 }
 
@@ -171,23 +189,35 @@ TEST_CASE("compensation with the best identified model reduces the rms path erro
   CHECK(part.comp.en_rms_m < part.bc.en_rms_m / best.workspace_gain);
 }
 
-TEST_CASE("an SMR short of the tool contact point loses gain at the tool by the lever arm",
+TEST_CASE("over random training draws the part gains the workspace factor with the SMR at the "
+          "tool, and loses the lever arm with the SMR short of it",
           "[execution][calibration]") {
-  // The default scenario: SMR 150 mm out, the smoothing tool's contact point at 250 mm.
-  const calib::PaperScenario scenario = calib::makeScenario();
-  const calib::CalibrationProblem problem = paperCase(scenario);
-  const Identified cilm = identify(problem, "CILM");
-  const kin::RobotModel model = problem.applyJointErrors(scenario.nominal, cilm.x);
   const tp::Path path = coarseExpI();
-  const PartErrors at_smr = runPart(path, scenario, model, scenario.flange_T_smr.translation().z());
-  const PartErrors at_tool = runPart(path, scenario, model, 0.25);
-  INFO("workspace gain " << cilm.workspace_gain << "; part gain at the SMR point "
-       << at_smr.gain() << ", at the 250 mm tool " << at_tool.gain());
-  // Measured (defaults, 2026-12-14): workspace 3.05×; over the part 3.05× at the SMR point but
-  // 2.33× at the tool (e_t rms 0.345 mm vs 0.195 mm when calibrated at the tool, first test).
-  CHECK(at_smr.gain() > 0.9 * cilm.workspace_gain);
-  CHECK(at_tool.gain() < 0.85 * at_smr.gain());
-  CHECK(at_tool.gain() > 2.0);
+  // SMR at the 250 mm contact point, and at the default scenario's 150 mm nest.
+  for (const double smr_z : {0.25, 0.15}) {
+    const calib::PaperScenario scenario = scenarioWithSmrAt(smr_z);
+    double sum_workspace = 0.0, sum_part = 0.0;
+    for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+      const calib::CalibrationProblem problem = randomCase(scenario, seed);
+      const Identified cilm = identify(problem, "CILM");
+      const PartErrors part =
+          runPart(path, scenario, problem.applyJointErrors(scenario.nominal, cilm.x), 0.25);
+      sum_workspace += cilm.workspace_gain;
+      sum_part += part.gain();
+    }
+    const double ratio = sum_part / sum_workspace;
+    INFO("SMR at " << smr_z * 1e3 << " mm: mean workspace gain " << sum_workspace / 8
+         << ", mean part gain " << sum_part / 8 << " (ratio " << ratio << ")");
+    // Measured (2026-12-14, seeds 1–8, CILM): SMR at 250 mm, workspace 3.14–3.27× (mean 3.22),
+    // part 2.56–3.86× (mean 3.19, ratio 0.99): the part gains the workspace factor up to the
+    // scatter of a 120-pose draw (with 600 training poses: 3.21–3.41× vs 3.24–3.39×). SMR at
+    // 150 mm: workspace 2.98–3.09× (mean 3.04), part at the tool 1.94–2.42× (mean 2.26, 0.74).
+    if (smr_z == 0.25) {
+      CHECK(ratio > 0.95);
+    } else {
+      CHECK(ratio < 0.8);
+    }
+  }
 }
 
 TEST_CASE("one SMR leaves the tool tilt unobserved; a second SMR on the tool observes it",
@@ -215,14 +245,14 @@ TEST_CASE("one SMR leaves the tool tilt unobserved; a second SMR on the tool obs
   const std::vector<Eigen::Vector3d> reflectors = {{0.0, 0.0, kTool}, {0.0, 0.0, kTool - 0.1}};
   std::vector<kin::JointVector> qs;
   for (int i = 0; i < 120; ++i) qs.push_back(scenario.measurements[static_cast<std::size_t>(i)].q_rad);
-  std::mt19937_64 rng(5);
-  std::normal_distribution<double> noise(0.0, scenario.tracker_noise_m);
+  calib::Rng rng(5);
+  const double sigma = scenario.tracker_noise_m;
   std::vector<std::vector<Eigen::Vector3d>> measured(reflectors.size());
   for (std::size_t k = 0; k < reflectors.size(); ++k) {
     for (const kin::JointVector& q : qs) {
       const kin::Pose world_T_flange = kin::toolPose(scenario.truth, q) * scenario.flange_T_smr.inverse();
-      measured[k].push_back(world_T_flange * reflectors[k] +
-                            Eigen::Vector3d(noise(rng), noise(rng), noise(rng)));
+      const Eigen::Vector3d noise(rng.normal(), rng.normal(), rng.normal());
+      measured[k].push_back(world_T_flange * reflectors[k] + sigma * noise);
     }
   }
   const int rank_one =
@@ -235,8 +265,8 @@ TEST_CASE("one SMR leaves the tool tilt unobserved; a second SMR on the tool obs
        << one.gain() << ", two SMRs " << two.gain() << "; rank " << rank_one << " -> " << rank_two);
   // Measured (2026-12-14): tilt rms BC 0.94 mrad, CILM with one SMR 1.19 mrad (worse than BC:
   // true Δa5 = 0.19 mm and Δd5 = 0.37 mm become angles, ≈ 0.4 and 0.8 mrad over d6 + L = 444 mm),
-  // two SMRs 0.20 mrad, true geometry 0.16 mrad (the non-geometric part: compliance, gears);
-  // rank 21 → 23; position gain 3.58× (CILM, one SMR) and 3.50× (two SMRs).
+  // two SMRs 0.21 mrad, true geometry 0.16 mrad (the non-geometric part: compliance, gears);
+  // rank 21 → 23; position gain 3.58× (CILM, one SMR) and 3.48× (two SMRs).
   CHECK(rank_one == problem.numParameters());  // the calibration module's reduction
   CHECK(rank_two == rank_one + 2);             // the two wrist pairs separate
   CHECK(one.comp.tilt_rms_rad > one.bc.tilt_rms_rad);
