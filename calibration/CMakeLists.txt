@@ -1,8 +1,11 @@
-# smoothsim::calibration — simulated tracker data, the identification problem, six identifiers,
-# the paper's comparison protocol (pure core; file formats live in calibration/io).
+# smoothsim::calibration — simulated tracker data, the identification problem (one or several
+# reflectors, frames, non-geometric terms), six identifiers, robust IRLS, the paper's comparison
+# protocol, tracker-frame registration and calibration (pure core; file formats live in
+# calibration/io).
 smoothsim_module(NAME calibration
   SOURCES scenario.cpp problem.cpp metrics.cpp identifier.cpp gradient_identifiers.cpp
-          search_identifiers.cpp protocol.cpp
+          search_identifiers.cpp protocol.cpp registration.cpp tracker_model.cpp
+          tracker_solver.cpp tracker_calibration.cpp
   PUBLIC_DEPS smoothsim::kinematics Eigen3::Eigen
   PRIVATE_DEPS fmt::fmt)
 

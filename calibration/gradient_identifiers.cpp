@@ -18,7 +18,7 @@ struct Linearisation {
 };
 
 Linearisation linearise(SolveTracker& t, const Eigen::VectorXd& x, const Eigen::VectorXd& r) {
-  const CalibrationProblem& p = t.problem();
+  const IdentificationProblem& p = t.problem();
   Eigen::MatrixXd J;
   p.jacobian(x, &J);
   t.countJacobian();
@@ -33,13 +33,11 @@ Eigen::VectorXd dampedStep(const Linearisation& lin, double mu) {
   return -M.ldlt().solve(lin.g);
 }
 
-double rmsOf(const Eigen::VectorXd& r) { return std::sqrt(r.squaredNorm() / (r.size() / 3.0)); }
-
 // Shared loop of LM and ILM; they differ only in the damping update (a policy, STYLE.md §5).
 // Each iteration computes one Jacobian and tries steps until one lowers the cost.
 template <typename DampingRule>
 Summary runLm(const char* name, const CommonOptions& common, double tau, double parameter_tol,
-              double gradient_tol, DampingRule rule, const CalibrationProblem& problem,
+              double gradient_tol, DampingRule rule, const IdentificationProblem& problem,
               Eigen::VectorXd* x) {
   Summary summary;
   SolveTracker t(problem, common, name, &summary);
@@ -47,7 +45,7 @@ Summary runLm(const char* name, const CommonOptions& common, double tau, double 
   Eigen::VectorXd r, r_new;
   problem.residuals(*x, &r);
   t.countEvaluations(1);
-  double cost = rmsOf(r);
+  double cost = problem.residualRms(r);
   t.record(0, *x, cost);
   if (!std::isfinite(cost)) {
     t.finish(Termination::kFailure, "objective not finite at the start", *x, cost);
@@ -74,7 +72,7 @@ Summary runLm(const char* name, const CommonOptions& common, double tau, double 
       const Eigen::VectorXd x_new = *x + s.cwiseProduct(h);
       problem.residuals(x_new, &r_new);
       t.countEvaluations(1);
-      const double cost_new = rmsOf(r_new);
+      const double cost_new = problem.residualRms(r_new);
       // Gain ratio ρ = actual / predicted decrease of F = ½‖r‖² (Madsen et al. 2004 eq. 2.18):
       // L(0) − L(h) = ½ hᵀ(μh − g).
       const double predicted = 0.5 * h.dot(mu * h - lin.g);
@@ -109,7 +107,7 @@ Summary runLm(const char* name, const CommonOptions& common, double tau, double 
 
 }  // namespace
 
-Summary solveLm(const LmOptions& o, const CalibrationProblem& problem, Eigen::VectorXd* x) {
+Summary solveLm(const LmOptions& o, const IdentificationProblem& problem, Eigen::VectorXd* x) {
   // Marquardt (1963): μ ÷ factor after a success, × factor after a failure.
   const double factor = o.damping_factor;
   auto rule = [factor](bool accepted, double, double* mu, double*) {
@@ -119,7 +117,7 @@ Summary solveLm(const LmOptions& o, const CalibrationProblem& problem, Eigen::Ve
                rule, problem, x);
 }
 
-Summary solveIlm(const IlmOptions& o, const CalibrationProblem& problem, Eigen::VectorXd* x) {
+Summary solveIlm(const IlmOptions& o, const IdentificationProblem& problem, Eigen::VectorXd* x) {
   // Nielsen (1999), Madsen et al. (2004) alg. 3.16: μ ← μ·max(1/3, 1 − (2ρ − 1)³), ν ← 2 on
   // success; μ ← μ·ν, ν ← 2ν on failure.
   auto rule = [](bool accepted, double rho, double* mu, double* nu) {
@@ -135,14 +133,14 @@ Summary solveIlm(const IlmOptions& o, const CalibrationProblem& problem, Eigen::
                rule, problem, x);
 }
 
-Summary solveCilm(const CilmOptions& o, const CalibrationProblem& problem, Eigen::VectorXd* x) {
+Summary solveCilm(const CilmOptions& o, const IdentificationProblem& problem, Eigen::VectorXd* x) {
   Summary summary;
   SolveTracker t(problem, o.common, "CILM", &summary);
   const Eigen::VectorXd& s = problem.columnScales();
   Eigen::VectorXd r_k, r_k1;
   problem.residuals(*x, &r_k);
   t.countEvaluations(1);
-  double cost_k = rmsOf(r_k);
+  double cost_k = problem.residualRms(r_k);
   t.record(0, *x, cost_k);
   if (!std::isfinite(cost_k)) {
     t.finish(Termination::kFailure, "objective not finite at the start", *x, cost_k);

@@ -182,7 +182,7 @@ std::vector<Eigen::VectorXd> chebyshevNodes(const Eigen::VectorXd& x_k, const Ei
   return nodes;
 }
 
-Summary solve(const IdentifierOptions& options, const CalibrationProblem& problem,
+Summary solve(const IdentifierOptions& options, const IdentificationProblem& problem,
               Eigen::VectorXd* x) {
   if (x == nullptr) throw std::invalid_argument("solve: x is null");
   if (x->size() != problem.numParameters()) {
@@ -228,7 +228,7 @@ IdentifierOptions defaultOptions(const std::string& method) {
 
 namespace detail {
 
-SolveTracker::SolveTracker(const CalibrationProblem& problem, const CommonOptions& common,
+SolveTracker::SolveTracker(const IdentificationProblem& problem, const CommonOptions& common,
                            std::string method, Summary* summary)
     : problem_(problem), common_(common), summary_(summary),
       start_(std::chrono::steady_clock::now()) {

@@ -1,7 +1,7 @@
 #pragma once
 // The six identifiers of paper §3 behind one interface (STYLE.md §4, Ceres Solver::Options/Summary):
 //
-//   Summary solve(const IdentifierOptions& options, const CalibrationProblem& problem,
+//   Summary solve(const IdentifierOptions& options, const IdentificationProblem& problem,
 //                 Eigen::VectorXd* x);
 //
 // x (paper sign, x = G − G_true, problem.hpp) is the start on entry (the identifiers that start
@@ -171,7 +171,7 @@ using IdentifierOptions =
     std::variant<LmOptions, IlmOptions, IpsoOptions, GaMsaaOptions, EkfQibasOptions, CilmOptions>;
 
 /// Checks the options (throws std::invalid_argument with the field name) and runs the method.
-Summary solve(const IdentifierOptions& options, const CalibrationProblem& problem,
+Summary solve(const IdentifierOptions& options, const IdentificationProblem& problem,
               Eigen::VectorXd* x);
 
 /// "LM", "ILM", "IPSO", "GA-MSAA", "EKF-QIBAS", "CILM".

@@ -18,60 +18,17 @@ namespace km = kinematics;
 
 namespace {
 
-// Greedy selection order (problem.hpp): offsets and twists first, then lengths, then frames.
-std::vector<int> priorityOrder() {
-  std::vector<int> order;
-  for (int group : {km::param::kTheta, km::param::kAlpha, km::param::kA, km::param::kD,
-                    km::param::kBeta}) {
-    for (int i = 0; i < km::kNumJoints; ++i) order.push_back(group + i);
-  }
-  for (int i = km::param::kToolTranslation; i < km::kNumParams; ++i) order.push_back(i);
-  for (int i = km::param::kBaseTranslation; i < km::param::kToolTranslation; ++i) {
-    order.push_back(i);
-  }
-  return order;
-}
-
-bool inGroupMask(const km::RobotModel& model, const ParameterMask& mask, int i) {
-  if (i < km::param::kA) return mask.alpha;
-  if (i < km::param::kD) return mask.a;
-  if (i < km::param::kTheta) return mask.d;  // Hayati joints are handled by the caller
-  if (i < km::param::kBeta) return mask.theta;
-  if (i < km::param::kBaseTranslation) {
-    return mask.beta && model.joints[static_cast<std::size_t>(i - km::param::kBeta)].hayati;
-  }
-  if (i < km::param::kToolTranslation) return mask.base;
-  return mask.tool;
-}
+constexpr int kReflectorStart = km::kNumParams;
 
 bool isHayatiD(const km::RobotModel& model, int i) {
   return i >= km::param::kD && i < km::param::kTheta &&
          model.joints[static_cast<std::size_t>(i - km::param::kD)].hayati;
 }
 
-// Stacked position Jacobian ∂p/∂δ (3n × 39) at `model` over `samples`.
-Eigen::MatrixXd stackedLayoutJacobian(const km::RobotModel& model, const MeasurementSet& samples) {
-  Eigen::MatrixXd J(3 * static_cast<Eigen::Index>(samples.size()), km::kNumParams);
-  for (std::size_t i = 0; i < samples.size(); ++i) {
-    J.middleRows<3>(3 * static_cast<Eigen::Index>(i)) =
-        km::positionParameterJacobian(model, samples[i].q_rad);
-  }
-  return J;
-}
-
 double conditionNumber(const Eigen::VectorXd& sv) {
   if (sv.size() == 0) return 1.0;
   const double smallest = sv.minCoeff();
   return smallest > 0.0 ? sv.maxCoeff() / smallest : std::numeric_limits<double>::infinity();
-}
-
-std::string pretty(int i) {
-  // "dtheta5_rad" -> "Δθ5" for reasons written in words.
-  static constexpr const char* kGroups[] = {"Δα", "Δa", "Δd", "Δθ", "Δβ"};
-  if (i < km::param::kBaseTranslation) {
-    return fmt::format("{}{}", kGroups[i / km::kNumJoints], i % km::kNumJoints + 1);
-  }
-  return km::parameterName(i);
 }
 
 }  // namespace
@@ -109,64 +66,138 @@ bool ProblemOptions::IsValid(std::string* error) const {
   return true;
 }
 
-IdentifiabilityReport identifiability(const km::RobotModel& model, const MeasurementSet& samples,
-                                      const ParameterMask& mask, const ProblemOptions& options) {
+std::vector<double> huberWeights(const std::vector<double>& errors_m, double threshold_m) {
+  if (!(threshold_m > 0.0 && std::isfinite(threshold_m))) {
+    throw std::invalid_argument(
+        fmt::format("huberWeights: threshold {} m must be > 0 and finite", threshold_m));
+  }
+  std::vector<double> w(errors_m.size());
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    w[i] = errors_m[i] <= threshold_m ? 1.0 : threshold_m / errors_m[i];
+  }
+  return w;
+}
+
+IdentificationProblem::IdentificationProblem(TrackerModel start, MeasurementSet train,
+                                             MeasurementSet test, const ParameterMask& mask,
+                                             const ProblemTerms& terms,
+                                             const ProblemOptions& options)
+    : start_(std::move(start)), train_(std::move(train)), test_(std::move(test)) {
   std::string why;
-  if (!options.IsValid(&why)) throw std::invalid_argument("identifiability: " + why);
-  if (samples.empty()) throw std::invalid_argument("identifiability: no samples");
+  if (!options.IsValid(&why)) throw std::invalid_argument("IdentificationProblem: " + why);
+  if (train_.empty()) throw std::invalid_argument("IdentificationProblem: the training set is empty");
+  const int R = numReflectors();
+  if (R < 1) throw std::invalid_argument("IdentificationProblem: the start model has no reflector");
+  start_.identified.flange_T_tool.translation() = start_.flange_p_smr_m[0];
+  for (const MeasurementSet* set : {&train_, &test_}) {
+    for (const Measurement& m : *set) {
+      if (m.reflector < 0 || m.reflector >= R) {
+        throw std::invalid_argument(fmt::format(
+            "IdentificationProblem: measurement of reflector {} but the model has {} reflector(s)",
+            m.reflector, R));
+      }
+      if (!m.q_rad.allFinite() || !m.tracker_p_smr_m.allFinite()) {
+        throw std::invalid_argument("IdentificationProblem: a measurement is not finite");
+      }
+    }
+  }
   for (int i : mask.fixed) {
     if (i < 0 || i >= km::kNumParams) {
       throw std::invalid_argument(fmt::format(
           "ParameterMask.fixed: index {} outside the layout [0, {})", i, km::kNumParams));
     }
   }
-  const Eigen::MatrixXd J = stackedLayoutJacobian(model, samples);
-  const double rows = static_cast<double>(J.rows());
-  Eigen::VectorXd norms(km::kNumParams);
-  for (int i = 0; i < km::kNumParams; ++i) norms[i] = J.col(i).norm() / std::sqrt(rows);
+  compliance_start_ = km::kNumParams + 3 * (R - 1);
+  gain_start_ = compliance_start_ + kNumComplianceTerms;
+  layout_size_ = gain_start_ + kNumGainTerms;
+  joint_terms_ = terms.compliance || terms.joint_gain || start_.has_compliance || start_.has_joint_gain;
+  weights_.assign(train_.size(), 1.0);
+  selectFree(mask, terms, options);
+}
 
-  IdentifiabilityReport report;
-  report.rank_tolerance = options.rank_tolerance;
-  std::vector<ParameterReport> entries(km::kNumParams);
+void IdentificationProblem::selectFree(const ParameterMask& mask, const ProblemTerms& terms,
+                                       const ProblemOptions& options) {
+  // Candidates and their status.
+  const km::RobotModel& start_model = start_.identified;
+  std::vector<ParameterReport> entries(static_cast<std::size_t>(layout_size_));
   std::vector<int> candidates;
-  for (int i = 0; i < km::kNumParams; ++i) {
-    entries[i].index = i;
-    entries[i].name = km::parameterName(i);
-    entries[i].column_norm = norms[i];
-    const bool fixed = std::find(mask.fixed.begin(), mask.fixed.end(), i) != mask.fixed.end();
-    const bool hayati_d = mask.d && isHayatiD(model, i);
-    if (hayati_d && !fixed) {
-      entries[i].status = ParameterStatus::kHayati;
-      candidates.push_back(i);
-    } else if (inGroupMask(model, mask, i) && !isHayatiD(model, i) && !fixed) {
-      entries[i].status = ParameterStatus::kFree;
-      candidates.push_back(i);
+  for (int i = 0; i < layout_size_; ++i) {
+    ParameterReport& e = entries[static_cast<std::size_t>(i)];
+    e.index = i;
+    e.name = layoutName(i);
+    bool wanted = false;
+    if (i < km::param::kA) wanted = mask.alpha;
+    else if (i < km::param::kD) wanted = mask.a;
+    else if (i < km::param::kTheta) wanted = mask.d;
+    else if (i < km::param::kBeta) wanted = mask.theta;
+    else if (i < km::param::kBaseTranslation) {
+      wanted = mask.beta && start_model.joints[static_cast<std::size_t>(i - km::param::kBeta)].hayati;
+    } else if (i < km::param::kToolTranslation) wanted = mask.base;
+    else if (i < compliance_start_) wanted = mask.tool;
+    else if (i < gain_start_) wanted = terms.compliance;
+    else wanted = terms.joint_gain;
+    if (std::find(mask.fixed.begin(), mask.fixed.end(), i) != mask.fixed.end()) wanted = false;
+    if (!wanted) {
+      e.status = ParameterStatus::kFixedByMask;
     } else {
-      entries[i].status = ParameterStatus::kFixedByMask;
+      e.status = isHayatiD(start_model, i) ? ParameterStatus::kHayati : ParameterStatus::kFree;
+      candidates.push_back(i);
     }
   }
-  report.num_candidates = static_cast<int>(candidates.size());
 
-  // Column-scaled candidate Jacobian (zero columns stay zero) and its singular values.
+  // Full Jacobian at x = 0 and its column RMS norms.
+  Eigen::MatrixXd J(numResiduals(), layout_size_);
+  Eigen::Matrix<double, 3, Eigen::Dynamic> Jb;
+  Eigen::Vector3d e_unused;
+  for (std::size_t i = 0; i < train_.size(); ++i) {
+    pointResidual(start_, train_[i], &e_unused, &Jb);
+    J.middleRows<3>(3 * static_cast<Eigen::Index>(i)) = Jb;
+  }
+  const double rows = static_cast<double>(J.rows());
+  Eigen::VectorXd norms(layout_size_);
+  for (int i = 0; i < layout_size_; ++i) {
+    norms[i] = J.col(i).norm() / std::sqrt(rows);
+    entries[static_cast<std::size_t>(i)].column_norm = norms[i];
+  }
   const double max_norm = norms.maxCoeff();
   auto scaled = [&](int i) -> Eigen::VectorXd {
     const double n = norms[i] * std::sqrt(rows);
     return n > 1e-14 * max_norm * std::sqrt(rows) ? Eigen::VectorXd(J.col(i) / n)
                                                   : Eigen::VectorXd::Zero(J.rows());
   };
+  // "dtheta5_rad" -> "Δθ5" in reasons written in words.
+  auto pretty = [&](int i) -> std::string {
+    static constexpr const char* kGroups[] = {"Δα", "Δa", "Δd", "Δθ", "Δβ"};
+    if (i < km::param::kBaseTranslation) {
+      return fmt::format("{}{}", kGroups[i / km::kNumJoints], i % km::kNumJoints + 1);
+    }
+    return layoutName(i);
+  };
+
+  IdentifiabilityReport& report = report_;
+  report.num_candidates = static_cast<int>(candidates.size());
+  report.rank_tolerance = options.rank_tolerance;
   Eigen::MatrixXd Jc(J.rows(), static_cast<Eigen::Index>(candidates.size()));
   for (std::size_t k = 0; k < candidates.size(); ++k) Jc.col(static_cast<Eigen::Index>(k)) = scaled(candidates[k]);
   report.candidate_singular_values = Eigen::JacobiSVD<Eigen::MatrixXd>(Jc).singularValues();
-  const auto& sv = report.candidate_singular_values;
-  report.rank = sv.size() == 0 ? 0
-                               : static_cast<int>((sv.array() > options.rank_tolerance * sv[0]).count());
+  const Eigen::VectorXd& sv = report.candidate_singular_values;
+  report.rank = sv.size() == 0 ? 0 : static_cast<int>((sv.array() > options.rank_tolerance * sv[0]).count());
   report.candidate_condition_number = conditionNumber(sv);
 
-  // Greedy rank-revealing selection: keep a candidate if its unit column keeps a residual above
-  // the tolerance after projection on the columns kept so far (modified Gram–Schmidt basis).
+  // Greedy rank-revealing selection (identifiability() in problem.hpp): reflector centres, Δθ,
+  // Δα, Δa, Δd, Δβ, non-geometric terms, base. A candidate is kept if its unit column keeps a
+  // residual above the tolerance after projection on the columns kept so far (modified
+  // Gram–Schmidt basis).
+  std::vector<int> order;
+  for (int i = km::param::kToolTranslation; i < compliance_start_; ++i) order.push_back(i);
+  for (int group : {km::param::kTheta, km::param::kAlpha, km::param::kA, km::param::kD, km::param::kBeta}) {
+    for (int j = 0; j < km::kNumJoints; ++j) order.push_back(group + j);
+  }
+  for (int i = compliance_start_; i < layout_size_; ++i) order.push_back(i);
+  for (int i = km::param::kBaseTranslation; i < km::param::kToolTranslation; ++i) order.push_back(i);
   std::vector<int> kept;
   std::vector<Eigen::VectorXd> basis;
-  for (int i : priorityOrder()) {
+  for (int i : order) {
     ParameterReport& e = entries[static_cast<std::size_t>(i)];
     if (e.status != ParameterStatus::kFree) continue;
     if (!mask.reduce_to_identifiable) {
@@ -176,8 +207,7 @@ IdentifiabilityReport identifiability(const km::RobotModel& model, const Measure
     Eigen::VectorXd v = scaled(i);
     if (v.squaredNorm() == 0.0) {
       e.status = ParameterStatus::kInvisible;
-      e.reason = fmt::format("{} does not move the reflector (column RMS {:.2e})", pretty(i),
-                             e.column_norm);
+      e.reason = fmt::format("{} does not move the reflectors (column RMS {:.2e})", pretty(i), e.column_norm);
       continue;
     }
     for (const auto& b : basis) v -= b.dot(v) * b;
@@ -196,7 +226,7 @@ IdentifiabilityReport identifiability(const km::RobotModel& model, const Measure
   Eigen::MatrixXd Jk(J.rows(), static_cast<Eigen::Index>(kept.size()));
   for (std::size_t k = 0; k < kept.size(); ++k) Jk.col(static_cast<Eigen::Index>(k)) = J.col(kept[k]);
   const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(Jk);
-  report.combinations = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(kept.size()), km::kNumParams);
+  report.combinations = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(kept.size()), layout_size_);
   for (std::size_t k = 0; k < kept.size(); ++k) report.combinations(static_cast<Eigen::Index>(k), kept[k]) = 1.0;
   for (int i : candidates) {
     ParameterReport& e = entries[static_cast<std::size_t>(i)];
@@ -205,16 +235,18 @@ IdentifiabilityReport identifiability(const km::RobotModel& model, const Measure
     const Eigen::VectorXd w = qr.solve(Eigen::VectorXd(J.col(i)));
     report.combinations.col(i) = w;
     if (e.status == ParameterStatus::kInvisible) continue;
-    std::string terms;
+    std::string combination;
     for (std::size_t k = 0; k < kept.size(); ++k) {
       const double wk = w[static_cast<Eigen::Index>(k)];
-      const double relative = std::abs(wk) * norms[kept[k]] / e.column_norm;
-      if (relative > 1e-3) terms += fmt::format(" {:+.4g}·{}", wk, pretty(kept[k]));
+      if (std::abs(wk) * norms[kept[k]] / e.column_norm > 1e-3) {
+        combination += fmt::format(" {:+.4g}·{}", wk, pretty(kept[k]));
+      }
     }
-    const std::string prefix = e.status == ParameterStatus::kHayati
-                                   ? fmt::format("Hayati joint: β replaces d, and {} acts as", pretty(i))
-                                   : fmt::format("{} acts as", pretty(i));
-    e.reason = fmt::format("{}{} (column dependent to {:.1e}); merged into those", prefix, terms,
+    const std::string what =
+        e.status == ParameterStatus::kHayati
+            ? fmt::format("Hayati joint (parallel to the next): β replaces d, and {} acts as", pretty(i))
+            : fmt::format("{} acts as", pretty(i));
+    e.reason = fmt::format("{}{} (column dependent to {:.1e}); merged into those", what, combination,
                            (Jk * w - J.col(i)).norm() / (e.column_norm * std::sqrt(rows)));
   }
 
@@ -223,68 +255,221 @@ IdentifiabilityReport identifiability(const km::RobotModel& model, const Measure
   report.free_singular_values = Eigen::JacobiSVD<Eigen::MatrixXd>(Jf).singularValues();
   report.free_condition_number = conditionNumber(report.free_singular_values);
   for (int i : candidates) report.parameters.push_back(entries[static_cast<std::size_t>(i)]);
-  return report;
-}
+  // O1 of the scaled free Jacobian (unit-RMS columns over 3n rows, so σ_k/√n is per measurement).
+  report.num_measurements = static_cast<int>(train_.size());
+  const Eigen::VectorXd& fsv = report.free_singular_values;
+  if (fsv.size() > 0 && fsv.minCoeff() > 0.0) {
+    report.observability_index_o1 =
+        std::exp(fsv.array().log().mean()) / std::sqrt(static_cast<double>(train_.size()));
+  }
 
-CalibrationProblem::CalibrationProblem(km::RobotModel nominal, MeasurementSet train,
-                                       MeasurementSet test, const ParameterMask& mask,
-                                       const ProblemOptions& options)
-    : nominal_(std::move(nominal)), train_(std::move(train)), test_(std::move(test)) {
-  if (train_.empty()) throw std::invalid_argument("CalibrationProblem: the training set is empty");
-  for (const MeasurementSet* set : {&train_, &test_}) {
-    for (const Measurement& m : *set) {
-      if (m.reflector != 0) {
-        throw std::invalid_argument(fmt::format(
-            "CalibrationProblem: measurement with reflector {}: only reflector 0 (the model's "
-            "flange_T_tool) is supported so far",
-            m.reflector));
-      }
-      if (!m.q_rad.allFinite() || !m.tracker_p_smr_m.allFinite()) {
-        throw std::invalid_argument("CalibrationProblem: a measurement is not finite");
-      }
-    }
-  }
-  reflectors_.push_back(nominal_.flange_T_tool.translation());
-  report_ = calibration::identifiability(nominal_, train_, mask, options);
-  for (const ParameterReport& e : report_.parameters) {
-    if (e.status == ParameterStatus::kFree) free_.push_back(e.index);
-  }
-  std::sort(free_.begin(), free_.end());
-  const int n = numParameters();
-  scales_.resize(n);
-  lower_.resize(n);
-  upper_.resize(n);
-  for (int k = 0; k < n; ++k) {
+  free_ = kept;
+  const int m = numParameters();
+  scales_.resize(m);
+  lower_.resize(m);
+  upper_.resize(m);
+  for (int k = 0; k < m; ++k) {
     const int i = free_[static_cast<std::size_t>(k)];
-    const auto it = std::find_if(report_.parameters.begin(), report_.parameters.end(),
-                                 [&](const ParameterReport& e) { return e.index == i; });
-    scales_[k] = 1.0 / it->column_norm;
-    const double bound = km::isLengthParameter(i) ? options.length_bound_m : options.angle_bound_rad;
+    scales_[k] = 1.0 / norms[i];
+    // Frames come from a registration good to the robot errors: the same box as the DH entries.
+    const double bound = isLength(k) ? options.length_bound_m : options.angle_bound_rad;
     lower_[k] = -bound;
     upper_[k] = bound;
   }
 }
 
-std::string CalibrationProblem::parameterName(int k) const {
-  return km::parameterName(free_.at(static_cast<std::size_t>(k)));
+std::string IdentificationProblem::layoutName(int i) const {
+  if (i < 0 || i >= layout_size_) {
+    throw std::invalid_argument(
+        fmt::format("IdentificationProblem: layout index {} outside [0, {})", i, layout_size_));
+  }
+  if (i < km::kNumParams) return km::parameterName(i);
+  if (i < compliance_start_) {
+    static constexpr const char* kAxes[] = {"x", "y", "z"};
+    return fmt::format("smr{}_t{}_m", (i - kReflectorStart) / 3 + 2, kAxes[(i - kReflectorStart) % 3]);
+  }
+  if (i < gain_start_) return complianceTermName(i - compliance_start_);
+  return gainTermName(i - gain_start_);
 }
 
-bool CalibrationProblem::isLength(int k) const {
-  return km::isLengthParameter(free_.at(static_cast<std::size_t>(k)));
+std::string IdentificationProblem::parameterName(int k) const {
+  return layoutName(free_.at(static_cast<std::size_t>(k)));
 }
 
-km::ParamVector CalibrationProblem::layoutErrors(const Eigen::VectorXd& x) const {
+bool IdentificationProblem::isLength(int k) const {
+  const int i = free_.at(static_cast<std::size_t>(k));
+  if (i < km::kNumParams) return km::isLengthParameter(i);
+  return i < compliance_start_;
+}
+
+Eigen::VectorXd IdentificationProblem::layoutErrors(const Eigen::VectorXd& x) const {
   if (x.size() != numParameters()) {
-    throw std::invalid_argument(fmt::format("CalibrationProblem: x has {} entries, expected {}",
+    throw std::invalid_argument(fmt::format("IdentificationProblem: x has {} entries, expected {}",
                                             x.size(), numParameters()));
   }
-  km::ParamVector full = km::ParamVector::Zero();
+  Eigen::VectorXd full = Eigen::VectorXd::Zero(layout_size_);
   for (int k = 0; k < numParameters(); ++k) full[free_[static_cast<std::size_t>(k)]] = x[k];
   return full;
 }
 
+TrackerModel IdentificationProblem::model(const Eigen::VectorXd& x) const {
+  const Eigen::VectorXd full = layoutErrors(x);
+  TrackerModel out = start_;
+  out.identified = km::perturbed(start_.identified, -full.head<km::kNumParams>());  // G − x
+  out.flange_p_smr_m[0] = out.identified.flange_T_tool.translation();
+  for (int r = 1; r < numReflectors(); ++r) {
+    out.flange_p_smr_m[static_cast<std::size_t>(r)] -= full.segment<3>(kReflectorStart + 3 * (r - 1));
+  }
+  auto any_free = [&](int begin, int end) {
+    return std::any_of(free_.begin(), free_.end(), [&](int i) { return i >= begin && i < end; });
+  };
+  out.has_compliance = start_.has_compliance || any_free(compliance_start_, gain_start_);
+  out.has_joint_gain = start_.has_joint_gain || any_free(gain_start_, layout_size_);
+  for (int k = 0; k < kNumComplianceTerms; ++k) {
+    out.compliance_rad_per_m[static_cast<std::size_t>(k)] -= full[compliance_start_ + k];
+  }
+  out.joint_gain -= full.segment<kNumGainTerms>(gain_start_);
+  return out;
+}
+
+void IdentificationProblem::pointResidual(const TrackerModel& model, const Measurement& m,
+                                          Eigen::Vector3d* e,
+                                          Eigen::Matrix<double, 3, Eigen::Dynamic>* J_full) const {
+  km::RobotModel robot = model.identified;
+  robot.flange_T_tool.translation() = model.flange_p_smr_m[static_cast<std::size_t>(m.reflector)];
+  const km::JointVector q = deflectedJoints(model, m.q_rad);
+  *e = km::toolPosition(robot, q) - m.tracker_p_smr_m;
+  if (J_full == nullptr) return;
+  const km::PositionParamJacobian Jp = km::positionParameterJacobian(robot, q);
+  // ∂r/∂x = −∂p/∂δ (the model is G − x).
+  J_full->setZero(3, layout_size_);
+  J_full->leftCols<km::param::kToolTranslation>() = -Jp.leftCols<km::param::kToolTranslation>();
+  const int tool_col = m.reflector == 0 ? km::param::kToolTranslation : kReflectorStart + 3 * (m.reflector - 1);
+  J_full->middleCols<3>(tool_col) = -Jp.rightCols<3>();
+  // Joint terms: ∂p/∂c = ∂p/∂q · ∂Δq/∂c (joint Jacobian at the deflected joints).
+  if (joint_terms_) {
+    const km::JointJacobian Jq = km::jointJacobian(robot, q);
+    J_full->middleCols<kNumComplianceTerms>(compliance_start_) =
+        -Jq.topRows<3>() * complianceBasis(model.nominal, m.q_rad);
+    J_full->middleCols<kNumGainTerms>(gain_start_) = -Jq.topRows<3>() * m.q_rad.asDiagonal();
+  }
+}
+
+void IdentificationProblem::residuals(const Eigen::VectorXd& x, Eigen::VectorXd* r) const {
+  const TrackerModel mdl = model(x);
+  r->resize(numResiduals());
+  Eigen::Vector3d e;
+  for (std::size_t i = 0; i < train_.size(); ++i) {
+    pointResidual(mdl, train_[i], &e, nullptr);
+    r->segment<3>(3 * static_cast<Eigen::Index>(i)) = std::sqrt(weights_[i]) * e;
+  }
+}
+
+void IdentificationProblem::jacobian(const Eigen::VectorXd& x, Eigen::MatrixXd* J) const {
+  const TrackerModel mdl = model(x);
+  J->resize(numResiduals(), numParameters());
+  Eigen::Matrix<double, 3, Eigen::Dynamic> Jb;
+  Eigen::Vector3d e;
+  for (std::size_t i = 0; i < train_.size(); ++i) {
+    pointResidual(mdl, train_[i], &e, &Jb);
+    const double sw = std::sqrt(weights_[i]);
+    for (int k = 0; k < numParameters(); ++k) {
+      J->block<3, 1>(3 * static_cast<Eigen::Index>(i), k) = sw * Jb.col(free_[static_cast<std::size_t>(k)]);
+    }
+  }
+}
+
+void IdentificationProblem::residualBlock(const Eigen::VectorXd& x, int i, Eigen::Vector3d* r,
+                                          Eigen::Matrix<double, 3, Eigen::Dynamic>* J) const {
+  const TrackerModel mdl = model(x);
+  Eigen::Matrix<double, 3, Eigen::Dynamic> Jb;
+  pointResidual(mdl, train_.at(static_cast<std::size_t>(i)), r, &Jb);
+  const double sw = std::sqrt(weights_[static_cast<std::size_t>(i)]);
+  *r *= sw;
+  J->resize(3, numParameters());
+  for (int k = 0; k < numParameters(); ++k) J->col(k) = sw * Jb.col(free_[static_cast<std::size_t>(k)]);
+}
+
+std::vector<double> IdentificationProblem::trainErrors(const Eigen::VectorXd& x) const {
+  const TrackerModel mdl = model(x);
+  std::vector<double> out(train_.size());
+  Eigen::Vector3d e;
+  for (std::size_t i = 0; i < train_.size(); ++i) {
+    pointResidual(mdl, train_[i], &e, nullptr);
+    out[i] = e.norm();
+  }
+  return out;
+}
+
+std::vector<double> IdentificationProblem::testErrors(const Eigen::VectorXd& x) const {
+  const TrackerModel mdl = model(x);
+  std::vector<double> out(test_.size());
+  Eigen::Vector3d e;
+  for (std::size_t i = 0; i < test_.size(); ++i) {
+    pointResidual(mdl, test_[i], &e, nullptr);
+    out[i] = e.norm();
+  }
+  return out;
+}
+
+double IdentificationProblem::cost(const Eigen::VectorXd& x) const {
+  const std::vector<double> e = trainErrors(x);
+  double num = 0.0, den = 0.0;
+  for (std::size_t i = 0; i < e.size(); ++i) {
+    num += weights_[i] * e[i] * e[i];
+    den += weights_[i];
+  }
+  return den > 0.0 ? std::sqrt(num / den) : 0.0;
+}
+
+double IdentificationProblem::residualRms(const Eigen::VectorXd& r) const {
+  double den = 0.0;
+  for (double w : weights_) den += w;
+  return den > 0.0 ? std::sqrt(r.squaredNorm() / den) : 0.0;
+}
+
+double IdentificationProblem::testRmse(const Eigen::VectorXd& x) const {
+  return errorMetrics(testErrors(x)).rmse_m;
+}
+
+void IdentificationProblem::setWeights(std::vector<double> weights) {
+  if (weights.size() != train_.size()) {
+    throw std::invalid_argument(fmt::format("IdentificationProblem::setWeights: {} weights for {} measurements",
+                                            weights.size(), train_.size()));
+  }
+  for (double w : weights) {
+    if (!(w >= 0.0 && std::isfinite(w))) {
+      throw std::invalid_argument(fmt::format("IdentificationProblem::setWeights: weight {} must be >= 0", w));
+    }
+  }
+  weights_ = std::move(weights);
+}
+
+// ---- the paper's problem ------------------------------------------------------------------
+
+namespace {
+
+TrackerModel paperStart(const km::RobotModel& nominal) {
+  TrackerModel start;
+  start.nominal = nominal;
+  start.identified = nominal;
+  start.flange_p_smr_m = {nominal.flange_T_tool.translation()};
+  return start;
+}
+
+}  // namespace
+
+CalibrationProblem::CalibrationProblem(km::RobotModel nominal, MeasurementSet train,
+                                       MeasurementSet test, const ParameterMask& mask,
+                                       const ProblemOptions& options)
+    : IdentificationProblem(paperStart(nominal), std::move(train), std::move(test), mask, {}, options) {}
+
+km::ParamVector CalibrationProblem::layoutErrors(const Eigen::VectorXd& x) const {
+  return IdentificationProblem::layoutErrors(x).head<km::kNumParams>();
+}
+
 km::RobotModel CalibrationProblem::identifiedModel(const Eigen::VectorXd& x) const {
-  return km::perturbed(nominal_, -layoutErrors(x));  // G* = G − x (paper eq. 13)
+  return km::perturbed(nominal(), -layoutErrors(x));  // G* = G − x (paper eq. 13)
 }
 
 km::RobotModel CalibrationProblem::applyJointErrors(const km::RobotModel& model,
@@ -295,67 +480,13 @@ km::RobotModel CalibrationProblem::applyJointErrors(const km::RobotModel& model,
 }
 
 Eigen::VectorXd CalibrationProblem::combinationsOf(const km::ParamVector& x_full) const {
-  return report_.combinations * x_full;
+  return identifiability().combinations.leftCols<km::kNumParams>() * x_full;
 }
 
-void CalibrationProblem::residuals(const Eigen::VectorXd& x, Eigen::VectorXd* r) const {
-  const km::RobotModel model = identifiedModel(x);
-  r->resize(numResiduals());
-  for (std::size_t i = 0; i < train_.size(); ++i) {
-    r->segment<3>(3 * static_cast<Eigen::Index>(i)) =
-        km::toolPosition(model, train_[i].q_rad) - train_[i].tracker_p_smr_m;
-  }
-}
-
-void CalibrationProblem::jacobian(const Eigen::VectorXd& x, Eigen::MatrixXd* J) const {
-  const km::RobotModel model = identifiedModel(x);
-  J->resize(numResiduals(), numParameters());
-  for (std::size_t i = 0; i < train_.size(); ++i) {
-    const km::PositionParamJacobian Jp = km::positionParameterJacobian(model, train_[i].q_rad);
-    for (int k = 0; k < numParameters(); ++k) {
-      // ∂r/∂x = −∂p/∂δ since the model is G − x.
-      J->block<3, 1>(3 * static_cast<Eigen::Index>(i), k) = -Jp.col(free_[static_cast<std::size_t>(k)]);
-    }
-  }
-}
-
-void CalibrationProblem::residualBlock(const Eigen::VectorXd& x, int i, Eigen::Vector3d* r,
-                                       Eigen::Matrix<double, 3, Eigen::Dynamic>* J) const {
-  const km::RobotModel model = identifiedModel(x);
-  const Measurement& m = train_.at(static_cast<std::size_t>(i));
-  *r = km::toolPosition(model, m.q_rad) - m.tracker_p_smr_m;
-  const km::PositionParamJacobian Jp = km::positionParameterJacobian(model, m.q_rad);
-  J->resize(3, numParameters());
-  for (int k = 0; k < numParameters(); ++k) J->col(k) = -Jp.col(free_[static_cast<std::size_t>(k)]);
-}
-
-void CalibrationProblem::pointErrors(const Eigen::VectorXd& x, const MeasurementSet& set,
-                                     std::vector<double>* errors) const {
-  const km::RobotModel model = identifiedModel(x);
-  errors->resize(set.size());
-  for (std::size_t i = 0; i < set.size(); ++i) {
-    (*errors)[i] = (km::toolPosition(model, set[i].q_rad) - set[i].tracker_p_smr_m).norm();
-  }
-}
-
-double CalibrationProblem::cost(const Eigen::VectorXd& x) const {
-  return errorMetrics(trainErrors(x)).rmse_m;
-}
-
-std::vector<double> CalibrationProblem::trainErrors(const Eigen::VectorXd& x) const {
-  std::vector<double> e;
-  pointErrors(x, train_, &e);
-  return e;
-}
-
-std::vector<double> CalibrationProblem::testErrors(const Eigen::VectorXd& x) const {
-  std::vector<double> e;
-  pointErrors(x, test_, &e);
-  return e;
-}
-
-double CalibrationProblem::testRmse(const Eigen::VectorXd& x) const {
-  return errorMetrics(testErrors(x)).rmse_m;
+IdentifiabilityReport identifiability(const km::RobotModel& model, const MeasurementSet& samples,
+                                      const ParameterMask& mask, const ProblemOptions& options) {
+  if (samples.empty()) throw std::invalid_argument("identifiability: no samples");
+  return CalibrationProblem(model, samples, {}, mask, options).identifiability();
 }
 
 }  // namespace smoothsim::calibration

@@ -1,5 +1,5 @@
 // The search-based identifiers M2 IPSO, M3 GA-MSAA and M4 EKF-QIBAS. They work in box coordinates
-// u ∈ [0, 1]^n, x = lower + u ∘ (upper − lower), the box of CalibrationProblem (around zero error).
+// u ∈ [0, 1]^n, x = lower + u ∘ (upper − lower), the box of the problem (around zero error).
 #include "calibration/random.hpp"
 #include "calibration/solver_support.hpp"
 
@@ -14,7 +14,7 @@ namespace {
 
 struct Box {
   Eigen::VectorXd lower, width;
-  explicit Box(const CalibrationProblem& p)
+  explicit Box(const IdentificationProblem& p)
       : lower(p.lowerBounds()), width(p.upperBounds() - p.lowerBounds()) {}
   [[nodiscard]] Eigen::VectorXd toX(const Eigen::VectorXd& u) const {
     return lower + u.cwiseProduct(width);
@@ -38,6 +38,26 @@ struct Stall {
   void update(bool improved) { since = improved ? 0 : since + 1; }
 };
 
+// Ends an iteration: records it at the best point (box coordinates best_u), updates the stall
+// counter (improvement over `before` by more than function_tolerance); when the search has
+// stalled, finishes the Summary with *x at the best point and returns true.
+bool endIteration(SolveTracker& t, Stall& stall, int it, const Box& box, const Eigen::VectorXd& best_u,
+                  double best_f, double before, const CommonOptions& common, int stall_iterations,
+                  Eigen::VectorXd* x) {
+  *x = box.toX(best_u);
+  t.record(it, *x, best_f);
+  stall.update(best_f < before * (1.0 - common.function_tolerance));
+  if (stall.since < stall_iterations) return false;
+  t.finish(Termination::kStalled, "no improvement for stall_iterations", *x, best_f);
+  return true;
+}
+
+void finishAtMaxIterations(SolveTracker& t, const Box& box, const Eigen::VectorXd& best_u,
+                           double best_f, Eigen::VectorXd* x) {
+  *x = box.toX(best_u);
+  t.finish(Termination::kMaxIterations, "max_iterations reached", *x, best_f);
+}
+
 }  // namespace
 
 // ---- M2: IPSO --------------------------------------------------------------------------------
@@ -45,7 +65,7 @@ struct Stall {
 //   w_i = w_min + (w_max − w_min)(f_i − f_min)/(f_avg − f_min)  if f_i ≤ f_avg,  else w_max,
 // so good particles exploit and poor ones explore (the adaptive scheme of the IPSO family the
 // paper cites as [10]); velocity clamped to max_velocity_fraction of the box.
-Summary solveIpso(const IpsoOptions& o, const CalibrationProblem& problem, Eigen::VectorXd* x) {
+Summary solveIpso(const IpsoOptions& o, const IdentificationProblem& problem, Eigen::VectorXd* x) {
   Summary summary;
   SolveTracker t(problem, o.common, "IPSO", &summary);
   Rng rng(o.common.seed);
@@ -71,7 +91,8 @@ Summary solveIpso(const IpsoOptions& o, const CalibrationProblem& problem, Eigen
     }
   }
   Stall stall;
-  for (int it = 1; it <= o.common.max_iterations; ++it) {
+  bool stalled = false;
+  for (int it = 1; it <= o.common.max_iterations && !stalled; ++it) {
     const double f_min = *std::min_element(f.begin(), f.end());
     const double f_avg = std::accumulate(f.begin(), f.end(), 0.0) / static_cast<double>(count);
     const double before = gbest_f;
@@ -103,16 +124,9 @@ Summary solveIpso(const IpsoOptions& o, const CalibrationProblem& problem, Eigen
         gbest = pos[i];
       }
     }
-    t.record(it, box.toX(gbest), gbest_f);
-    stall.update(gbest_f < before * (1.0 - o.common.function_tolerance));
-    if (stall.since >= o.stall_iterations) {
-      *x = box.toX(gbest);
-      t.finish(Termination::kStalled, "no improvement for stall_iterations", *x, gbest_f);
-      return summary;
-    }
+    stalled = endIteration(t, stall, it, box, gbest, gbest_f, before, o.common, o.stall_iterations, x);
   }
-  *x = box.toX(gbest);
-  t.finish(Termination::kMaxIterations, "max_iterations reached", *x, gbest_f);
+  if (!stalled) finishAtMaxIterations(t, box, gbest, gbest_f, x);
   return summary;
 }
 
@@ -121,7 +135,7 @@ Summary solveIpso(const IpsoOptions& o, const CalibrationProblem& problem, Eigen
 // ga_generations, then a modified simulated annealing from the GA's best: Gaussian moves whose
 // size adapts per temperature level toward a target acceptance ratio (Corana et al. 1987), the
 // Metropolis rule, geometric cooling, and the best point kept (the "modified" parts).
-Summary solveGaMsaa(const GaMsaaOptions& o, const CalibrationProblem& problem, Eigen::VectorXd* x) {
+Summary solveGaMsaa(const GaMsaaOptions& o, const IdentificationProblem& problem, Eigen::VectorXd* x) {
   Summary summary;
   SolveTracker t(problem, o.common, "GA-MSAA", &summary);
   Rng rng(o.common.seed);
@@ -215,16 +229,11 @@ Summary solveGaMsaa(const GaMsaaOptions& o, const CalibrationProblem& problem, E
     const double ratio = static_cast<double>(accepted) / o.sa_moves_per_level;
     step *= ratio > o.sa_target_acceptance ? 1.5 : 1.0 / 1.5;  // step control toward the target
     temperature *= o.sa_cooling;
-    t.record(++it, box.toX(best), best_f);
-    stall.update(best_f < before * (1.0 - o.common.function_tolerance));
-    if (stall.since >= o.stall_iterations) {
-      *x = box.toX(best);
-      t.finish(Termination::kStalled, "no improvement for stall_iterations", *x, best_f);
+    if (endIteration(t, stall, ++it, box, best, best_f, before, o.common, o.stall_iterations, x)) {
       return summary;
     }
   }
-  *x = box.toX(best);
-  t.finish(Termination::kMaxIterations, "max_iterations reached", *x, best_f);
+  finishAtMaxIterations(t, box, best, best_f, x);
   return summary;
 }
 
@@ -235,7 +244,7 @@ Summary solveGaMsaa(const GaMsaaOptions& o, const CalibrationProblem& problem, E
 // δ·b toward the better antenna; the quadratic-interpolation step (the "QI" of QIBAS) fits a
 // parabola through the three points along b and tries its vertex; the best candidate is kept when
 // it improves; δ ← ηδ, d = δ / c.
-Summary solveEkfQibas(const EkfQibasOptions& o, const CalibrationProblem& problem,
+Summary solveEkfQibas(const EkfQibasOptions& o, const IdentificationProblem& problem,
                       Eigen::VectorXd* x) {
   Summary summary;
   SolveTracker t(problem, o.common, "EKF-QIBAS", &summary);
@@ -318,16 +327,11 @@ Summary solveEkfQibas(const EkfQibasOptions& o, const CalibrationProblem& proble
       u = cand_u;
     }
     delta *= o.bas_step_decay;
-    t.record(++it, box.toX(u), best_f);
-    stall.update(best_f < before * (1.0 - o.common.function_tolerance));
-    if (stall.since >= o.stall_iterations) {
-      *x = box.toX(u);
-      t.finish(Termination::kStalled, "no improvement for stall_iterations", *x, best_f);
+    if (endIteration(t, stall, ++it, box, u, best_f, before, o.common, o.stall_iterations, x)) {
       return summary;
     }
   }
-  *x = box.toX(u);
-  t.finish(Termination::kMaxIterations, "max_iterations reached", *x, best_f);
+  finishAtMaxIterations(t, box, u, best_f, x);
   return summary;
 }
 

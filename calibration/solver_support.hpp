@@ -12,7 +12,7 @@ namespace smoothsim::calibration::detail {
 /// Summary bookkeeping at the end.
 class SolveTracker {
  public:
-  SolveTracker(const CalibrationProblem& problem, const CommonOptions& common, std::string method,
+  SolveTracker(const IdentificationProblem& problem, const CommonOptions& common, std::string method,
                Summary* summary);
   /// The objective (train RMSE) at x; counts one evaluation.
   double cost(const Eigen::VectorXd& x);
@@ -25,10 +25,10 @@ class SolveTracker {
   /// Fills termination, message, final RMSEs, iterations_to_converge and time.
   void finish(Termination termination, const std::string& message, const Eigen::VectorXd& best_x,
               double best_cost);
-  [[nodiscard]] const CalibrationProblem& problem() const { return problem_; }
+  [[nodiscard]] const IdentificationProblem& problem() const { return problem_; }
 
  private:
-  const CalibrationProblem& problem_;
+  const IdentificationProblem& problem_;
   const CommonOptions& common_;
   Summary* summary_;
   std::chrono::steady_clock::time_point start_;
@@ -46,13 +46,13 @@ void checkOptions(const Options& options) {
   if (!options.IsValid(&why)) throw std::invalid_argument(why);
 }
 
-Summary solveLm(const LmOptions& options, const CalibrationProblem& problem, Eigen::VectorXd* x);
-Summary solveIlm(const IlmOptions& options, const CalibrationProblem& problem, Eigen::VectorXd* x);
-Summary solveCilm(const CilmOptions& options, const CalibrationProblem& problem, Eigen::VectorXd* x);
-Summary solveIpso(const IpsoOptions& options, const CalibrationProblem& problem, Eigen::VectorXd* x);
-Summary solveGaMsaa(const GaMsaaOptions& options, const CalibrationProblem& problem,
+Summary solveLm(const LmOptions& options, const IdentificationProblem& problem, Eigen::VectorXd* x);
+Summary solveIlm(const IlmOptions& options, const IdentificationProblem& problem, Eigen::VectorXd* x);
+Summary solveCilm(const CilmOptions& options, const IdentificationProblem& problem, Eigen::VectorXd* x);
+Summary solveIpso(const IpsoOptions& options, const IdentificationProblem& problem, Eigen::VectorXd* x);
+Summary solveGaMsaa(const GaMsaaOptions& options, const IdentificationProblem& problem,
                     Eigen::VectorXd* x);
-Summary solveEkfQibas(const EkfQibasOptions& options, const CalibrationProblem& problem,
+Summary solveEkfQibas(const EkfQibasOptions& options, const IdentificationProblem& problem,
                       Eigen::VectorXd* x);
 
 }  // namespace smoothsim::calibration::detail

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <map>
 #include <stdexcept>
+#include <type_traits>
 #include <variant>
 
 #include <fmt/format.h>
@@ -23,17 +24,6 @@ ParameterMask maskFor(TermSet terms) {
   mask.tool = true;
   if (terms == TermSet::kFrames) mask.alpha = mask.a = mask.d = mask.theta = mask.beta = false;
   return mask;
-}
-
-TrackerIdentifiability withObservability(IdentifiabilityReport report, int poses) {
-  TrackerIdentifiability out;
-  out.num_poses = poses;
-  const Eigen::VectorXd& sv = report.free_singular_values;
-  if (sv.size() > 0 && sv.minCoeff() > 0.0) {
-    out.observability_index_o1 = std::exp(sv.array().log().mean()) / std::sqrt(static_cast<double>(poses));
-  }
-  out.report = std::move(report);
-  return out;
 }
 
 }  // namespace
@@ -96,53 +86,40 @@ TrackerCalibrationResult calibrateTracker(const km::RobotModel& nominal, const M
 
   IdentifierOptions identifier = defaultOptions(options.method);
   std::visit([&](auto& o) {
+    using T = std::decay_t<decltype(o)>;
     o.common.seed = options.seed;
-    if (options.max_iterations > 0) o.common.max_iterations = options.max_iterations;
+    if (options.max_iterations == 0) return;
+    // The two-stage methods keep the share of their first stage (GA generations, EKF passes).
+    const int default_max = o.common.max_iterations;
+    o.common.max_iterations = options.max_iterations;
+    if constexpr (std::is_same_v<T, GaMsaaOptions>) {
+      o.ga_generations = std::max(1, o.ga_generations * options.max_iterations / default_max);
+    }
+    if constexpr (std::is_same_v<T, EkfQibasOptions>) {
+      o.ekf_passes = std::max(1, std::min(o.ekf_passes, options.max_iterations - 1));
+    }
   }, identifier);
 
-  const ParameterMask mask = maskFor(options.terms);
-  const bool plain = registered.flange_p_smr_m.size() == 1 && options.huber_threshold_m == 0.0 &&
-                     (options.terms == TermSet::kFrames || options.terms == TermSet::kGeometric);
-  if (plain) {
-    out.solver = "CalibrationProblem";
-    const CalibrationProblem problem(registered.identified, train, test, mask, options.problem);
-    if (static_cast<int>(train.size()) < problem.numParameters()) {
-      throw std::invalid_argument(fmt::format("{} training measurements, fewer than the {} free parameters",
-                                              train.size(), problem.numParameters()));
-    }
-    out.identifiability = withObservability(problem.identifiability(), static_cast<int>(train.size()));
-    out.x = Eigen::VectorXd::Zero(problem.numParameters());
-    out.summary = solve(identifier, problem, &out.x);
-    out.model = registered;
-    out.model.identified = problem.identifiedModel(out.x);
-    out.model.flange_p_smr_m[0] = out.model.identified.flange_T_tool.translation();
-    for (int k = 0; k < problem.numParameters(); ++k) out.free_parameters.push_back(problem.parameterName(k));
-    out.irls_iterations = 1;
-  } else {
-    if (options.method != "ILM" && options.method != "LM") {
-      throw std::invalid_argument(fmt::format(
-          "method {} runs on CalibrationProblem, which does not carry several reflectors, "
-          "compliance/gain terms or a Huber loss yet; use --method ilm (or one --data file with "
-          "--terms geometric and no --huber-mm)", options.method));
-    }
-    out.solver = "TrackerProblem";
-    TrackerTerms terms;
-    terms.compliance = options.terms == TermSet::kGeometricCompliance ||
-                       options.terms == TermSet::kGeometricComplianceGain;
-    terms.joint_gain = options.terms == TermSet::kGeometricComplianceGain;
-    TrackerProblem problem(registered, train, test, mask, terms, options.problem);
-    out.identifiability = problem.identifiability();
-    TrackerSolveOptions solve_options;
-    std::visit([&](const auto& o) { solve_options.lm.common = o.common; }, identifier);
-    solve_options.huber_threshold_m = options.huber_threshold_m;
-    out.x = Eigen::VectorXd::Zero(problem.numParameters());
-    const TrackerSolveSummary s = solveTracker(solve_options, problem, &out.x);
-    out.summary = s.summary;
-    out.irls_iterations = s.irls_iterations;
-    out.outliers = s.outliers;
-    out.model = problem.model(out.x);
-    for (int k = 0; k < problem.numParameters(); ++k) out.free_parameters.push_back(problem.parameterName(k));
+  ProblemTerms terms;
+  terms.compliance = options.terms == TermSet::kGeometricCompliance ||
+                     options.terms == TermSet::kGeometricComplianceGain;
+  terms.joint_gain = options.terms == TermSet::kGeometricComplianceGain;
+  IdentificationProblem problem(registered, train, test, maskFor(options.terms), terms, options.problem);
+  if (static_cast<int>(train.size()) < problem.numParameters()) {
+    throw std::invalid_argument(fmt::format("{} training measurements, fewer than the {} free parameters",
+                                            train.size(), problem.numParameters()));
   }
+  out.identifiability = problem.identifiability();
+  TrackerSolveOptions solve_options;
+  solve_options.identifier = identifier;
+  solve_options.huber_threshold_m = options.huber_threshold_m;
+  out.x = Eigen::VectorXd::Zero(problem.numParameters());
+  const TrackerSolveSummary s = solveTracker(solve_options, problem, &out.x);
+  out.summary = s.summary;
+  out.irls_iterations = s.irls_iterations;
+  out.outliers = s.outliers;
+  out.model = problem.model(out.x);
+  for (int k = 0; k < problem.numParameters(); ++k) out.free_parameters.push_back(problem.parameterName(k));
   out.train_errors_m = predictionErrors(out.model, train);
   out.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;

@@ -3,15 +3,14 @@
 // registration on the nominal kinematics (registration.hpp), then the joint identification of
 // frames, robot errors and the chosen non-geometric terms, and K-fold cross-validation of it.
 //
-// Solver routing: a data set the CalibrationProblem of problem.hpp can carry (one reflector, no
-// non-geometric terms, no Huber loss) is solved by any of the six identifiers through
-// calibration::solve; everything else is a TrackerProblem solved by solveTracker (ILM + IRLS)
-// until TrackerProblem is folded into CalibrationProblem (tracker_problem.hpp).
+// Every data set (one or several reflectors, any term set, with or without the Huber loss) is one
+// IdentificationProblem (problem.hpp) solved by the chosen identifier of identifier.hpp, inside
+// IRLS for the Huber loss (tracker_solver.hpp).
 
 #include "calibration/identifier.hpp"
 #include "calibration/registration.hpp"
 #include "calibration/tracker_model.hpp"
-#include "calibration/tracker_problem.hpp"
+#include "calibration/problem.hpp"
 #include "calibration/tracker_solver.hpp"
 
 #include <cstdint>
@@ -38,6 +37,7 @@ struct TrackerCalibrationOptions {
   double huber_threshold_m = 0.0;  ///< Huber k [m], 0 = least squares, ≥ 0
   std::uint64_t seed = 1;          ///< for the stochastic identifiers
   int max_iterations = 0;          ///< identifier iterations; 0 = the method's default, ≥ 0
+                                   ///< (GA-MSAA keeps its GA share, EKF-QIBAS ≥ 2 needed)
   RegistrationOptions registration;
   ProblemOptions problem;
   bool IsValid(std::string* error) const;
@@ -46,9 +46,8 @@ struct TrackerCalibrationOptions {
 struct TrackerCalibrationResult {
   RegistrationSummary registration;
   TrackerModel model;                    ///< the identified model
-  std::string solver;                    ///< "CalibrationProblem" or "TrackerProblem"
   Summary summary;                       ///< of the identifier (per-iteration records)
-  TrackerIdentifiability identifiability;
+  IdentifiabilityReport identifiability;
   std::vector<std::string> free_parameters;  ///< names, units in the name
   Eigen::VectorXd x;                     ///< identified free vector (paper sign)
   int irls_iterations = 0;
@@ -58,8 +57,8 @@ struct TrackerCalibrationResult {
 };
 
 /// Registers, builds the problem, solves. `test` (may be empty) is tracked per iteration.
-/// Throws std::invalid_argument on invalid options, unknown methods, a method the extended problem
-/// does not support yet, or too few measurements (fewer than the free parameters).
+/// Throws std::invalid_argument on invalid options, unknown methods, or too few measurements
+/// (fewer than the free parameters).
 TrackerCalibrationResult calibrateTracker(const kinematics::RobotModel& nominal,
                                           const MeasurementSet& train, const MeasurementSet& test,
                                           const TrackerCalibrationOptions& options);

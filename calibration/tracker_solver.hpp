@@ -1,15 +1,10 @@
 #pragma once
-// Solving a TrackerProblem: Levenberg–Marquardt with Nielsen's damping rule on the column-scaled
-// problem (the ILM of identifier.hpp, paper M1), inside an iteratively reweighted least-squares
-// loop for the Huber loss. Returns the identifier Summary type of identifier.hpp.
-//
-// Why a separate LM: the six identifiers of identifier.hpp take a CalibrationProblem, which does
-// not (yet) carry several reflectors, compliance terms or weights; until TrackerProblem is folded
-// into it this is the gradient solver of the extended problem. CalibrationProblem-compatible data
-// (one reflector, geometric terms, no Huber) can use any of the six through calibration::solve.
+// Solving an IdentificationProblem with a robust (Huber) loss: any of the six identifiers of
+// identifier.hpp inside an iteratively reweighted least-squares loop (IRLS, the weights are the
+// problem's per-measurement weights). Without a Huber threshold it is one plain solve().
 
 #include "calibration/identifier.hpp"
-#include "calibration/tracker_problem.hpp"
+#include "calibration/problem.hpp"
 
 #include <Eigen/Core>
 
@@ -19,7 +14,7 @@
 namespace smoothsim::calibration {
 
 struct TrackerSolveOptions {
-  IlmOptions lm;                   ///< inner LM (max_iterations, tolerances; see identifier.hpp)
+  IdentifierOptions identifier = IlmOptions{};  ///< the method and its options (identifier.hpp)
   double huber_threshold_m = 0.0;  ///< Huber k [m]; 0 = plain least squares; ≥ 0 (typical:
                                    ///< 2–3× the expected residual RMS, Huber 1964: 1.345σ)
   int max_irls_iterations = 20;    ///< reweighting rounds, ≥ 1
@@ -35,15 +30,16 @@ struct Outlier {
 };
 
 struct TrackerSolveSummary {
-  Summary summary;                    ///< the last inner LM run (records, termination, time)
+  Summary summary;                    ///< the last identifier run (records, termination, time)
   int irls_iterations = 0;            ///< 1 without Huber
   double time_s = 0.0;                ///< total wall time
   std::vector<Outlier> outliers;      ///< sorted by decreasing error
 };
 
-/// Minimises Σ w_i‖e_i‖² (w = Huber weights, recomputed from the errors after each inner solve)
-/// from the start x (usually 0). Sets the problem's weights (they stay set on return).
-TrackerSolveSummary solveTracker(const TrackerSolveOptions& options, TrackerProblem& problem,
+/// Minimises Σ w_i‖e_i‖² (w = Huber weights, recomputed from the errors after each solve) from
+/// the start x (usually 0); every IRLS round restarts the identifier from the previous solution.
+/// Sets the problem's weights (they stay set on return).
+TrackerSolveSummary solveTracker(const TrackerSolveOptions& options, IdentificationProblem& problem,
                                  Eigen::VectorXd* x);
 
 }  // namespace smoothsim::calibration

@@ -57,28 +57,28 @@ std::string utcNow() {
   return buf;
 }
 
-json identifiabilityJson(const cal::TrackerIdentifiability& id) {
+json identifiabilityJson(const cal::IdentifiabilityReport& id) {
   json params = json::array();
-  for (const cal::ParameterReport& p : id.report.parameters) {
+  for (const cal::ParameterReport& p : id.parameters) {
     params.push_back({{"name", p.name}, {"status", cal::toString(p.status)}, {"reason", p.reason}});
   }
-  return {{"num_candidates", id.report.num_candidates},
-          {"rank", id.report.rank},
-          {"candidate_condition_number", std::isfinite(id.report.candidate_condition_number)
-                                             ? json(id.report.candidate_condition_number) : json(nullptr)},
-          {"free_condition_number", id.report.free_condition_number},
+  return {{"num_candidates", id.num_candidates},
+          {"rank", id.rank},
+          {"candidate_condition_number", std::isfinite(id.candidate_condition_number)
+                                             ? json(id.candidate_condition_number) : json(nullptr)},
+          {"free_condition_number", id.free_condition_number},
           {"observability_index_o1", id.observability_index_o1},
-          {"num_poses", id.num_poses},
+          {"num_measurements", id.num_measurements},
           {"parameters", params}};
 }
 
-void printIdentifiability(const cal::TrackerIdentifiability& id, std::size_t free) {
-  fmt::print("identifiability (column-scaled Jacobian at the registered nominal, {} measurements):\n", id.num_poses);
+void printIdentifiability(const cal::IdentifiabilityReport& id, std::size_t free) {
+  fmt::print("identifiability (column-scaled Jacobian at the registered nominal, {} measurements):\n", id.num_measurements);
   fmt::print("  candidates {}, rank {}, condition {:.3g} → free {}, condition {:.3g}, "
              "observability O1 = {:.4g} (Borm & Menq)\n",
-             id.report.num_candidates, id.report.rank, id.report.candidate_condition_number, free,
-             id.report.free_condition_number, id.observability_index_o1);
-  for (const cal::ParameterReport& p : id.report.parameters) {
+             id.num_candidates, id.rank, id.candidate_condition_number, free,
+             id.free_condition_number, id.observability_index_o1);
+  for (const cal::ParameterReport& p : id.parameters) {
     if (p.status == cal::ParameterStatus::kFree) continue;
     fmt::print("  {:<20} {:<9} {}\n", p.name, cal::toString(p.status), p.reason);
   }
@@ -140,8 +140,7 @@ void run(const CalibrateArgs& a) {
                         {"error_mm", ol.error_m * 1e3}, {"weight", ol.weight}});
   }
   const kinematics::Pose& T = r.model.identified.world_T_base;
-  json fit = {{"solver", r.solver},
-              {"termination", cal::toString(r.summary.termination)},
+  json fit = {{"termination", cal::toString(r.summary.termination)},
               {"message", r.summary.message},
               {"iterations", r.summary.iterations},
               {"irls_iterations", r.irls_iterations},
@@ -184,7 +183,7 @@ void run(const CalibrateArgs& a) {
   fmt::print("registration (Kabsch + reflector offsets on the nominal): RMSE {:.4f} mm in {} rounds\n",
              r.registration.rmse_m * 1e3, r.registration.iterations);
   printIdentifiability(r.identifiability, r.free_parameters.size());
-  fmt::print("{} on {} ({} free): {} after {} iterations ({}), {:.2f} s\n", o.method, r.solver,
+  fmt::print("{} ({} free): {} after {} iterations ({}), {:.2f} s\n", o.method,
              r.free_parameters.size(), cal::toString(r.summary.termination), r.summary.iterations,
              r.summary.message, r.time_s);
   fmt::print("train RMSE {:.4f} mm, mean {:.4f} mm, max {:.4f} mm\n", train.rmse_m * 1e3, train.mean_m * 1e3,

@@ -46,16 +46,16 @@ TEST_CASE("registration recovers tracker_T_base and three SMR offsets from noise
   for (int k = 0; k < 3; ++k) CHECK((r.flange_p_smr_m[static_cast<std::size_t>(k)] - truth.flange_p_smr_m[static_cast<std::size_t>(k)]).norm() < 1e-9);
 }
 
-TEST_CASE("frames-only calibration recovers the frames exactly (both solver routes)", "[calibration_io]") {
+TEST_CASE("frames-only calibration recovers the frames exactly (1 and 3 reflectors, gradient methods)", "[calibration_io]") {
   for (int reflectors : {1, 3}) {
+  for (const char* method : {"LM", "ILM", "CILM"}) {
     const cal::TrackerModel truth = cal::test::trueModel(reflectors, false, false);
     const cal::MeasurementSet data = cal::test::measure(truth, 50, 12);
     cal::TrackerCalibrationOptions o;
     o.terms = cal::TermSet::kFrames;
-    o.method = reflectors == 1 ? "CILM" : "ILM";
+    o.method = method;
     const cal::TrackerCalibrationResult r = cal::calibrateTracker(truth.nominal, data, {}, o);
-    INFO("reflectors " << reflectors << " solver " << r.solver);
-    CHECK(r.solver == (reflectors == 1 ? "CalibrationProblem" : "TrackerProblem"));
+    INFO("reflectors " << reflectors << " method " << method);
     const km::Pose& T = r.model.identified.world_T_base;
     CHECK((T.translation() - truth.identified.world_T_base.translation()).norm() < 1e-9);
     CHECK(rotationAngle(T, truth.identified.world_T_base) < 1e-9);
@@ -63,6 +63,7 @@ TEST_CASE("frames-only calibration recovers the frames exactly (both solver rout
       CHECK((r.model.flange_p_smr_m[static_cast<std::size_t>(k)] - truth.flange_p_smr_m[static_cast<std::size_t>(k)]).norm() < 1e-9);
     }
     CHECK(cal::errorMetrics(r.train_errors_m).rmse_m < 1e-10);
+  }
   }
 }
 
@@ -86,7 +87,7 @@ TEST_CASE("noise-free frames + DH errors + compliance + gains: predictions and n
   for (int j = 0; j < 5; ++j) CHECK(r.model.joint_gain[j] == Approx(truth.joint_gain[j]).margin(1e-8));
   // The identifiability report names the merges the issue expects.
   auto status = [&](const std::string& name) {
-    for (const auto& p : r.identifiability.report.parameters) if (p.name == name) return p.status;
+    for (const auto& p : r.identifiability.parameters) if (p.name == name) return p.status;
     return cal::ParameterStatus::kFixedByMask;
   };
   CHECK(status("dd2_m") == cal::ParameterStatus::kHayati);
@@ -94,10 +95,67 @@ TEST_CASE("noise-free frames + DH errors + compliance + gains: predictions and n
   CHECK(status("base_rz_rad") == cal::ParameterStatus::kMerged);  // ≡ Δθ1
   CHECK(status("base_tz_m") == cal::ParameterStatus::kMerged);    // ≡ Δd1
   CHECK(r.identifiability.observability_index_o1 > 0.0);
-  CHECK(std::isfinite(r.identifiability.report.free_condition_number));
+  CHECK(std::isfinite(r.identifiability.free_condition_number));
 }
 
-TEST_CASE("TrackerProblem Jacobian matches central differences", "[calibration_io]") {
+TEST_CASE("mm-level DH errors are fitted exactly from the registration: reflector centres free, last link merged",
+          "[calibration_io]") {
+  // The rigid registration on the nominal chain absorbs part of the DH errors into a wrong
+  // reflector centre (here millimetres off). Were the centre's correction carried by the
+  // first-order-equivalent rotations Δθ6/Δα6 (the greedy order before 2026-12-14), the fit could
+  // not reach it; with the centres kept (exact, linear) it is fitted to the noise floor.
+  cal::TrackerModel truth = cal::test::trueModel(1, false, false);
+  km::ParamVector delta = km::ParamVector::Zero();
+  cal::Rng rng(21);
+  for (int i = 0; i < 30; ++i) delta[i] = (km::isLengthParameter(i) ? 2e-3 : 3e-3) * rng.normal();
+  const km::Pose base = truth.identified.world_T_base;
+  truth.identified = km::perturbed(truth.nominal, delta);
+  truth.identified.world_T_base = base;
+  truth.identified.flange_T_tool.translation() = truth.flange_p_smr_m[0];
+  const cal::MeasurementSet data = cal::test::measure(truth, 80, 22);
+  cal::TrackerCalibrationOptions o;
+  o.method = "LM";
+  const cal::TrackerCalibrationResult r = cal::calibrateTracker(truth.nominal, data, {}, o);
+  INFO(r.summary.BriefReport() << "; registration RMSE " << r.registration.rmse_m * 1e3 << " mm");
+  CHECK(r.registration.rmse_m > 1e-3);  // the nominal is far off
+  CHECK((r.registration.flange_p_smr_m[0] - truth.flange_p_smr_m[0]).norm() > 1e-3);
+  CHECK(cal::errorMetrics(r.train_errors_m).rmse_m < 1e-9);
+  auto status = [&](const std::string& name) {
+    for (const auto& p : r.identifiability.parameters) if (p.name == name) return p.status;
+    return cal::ParameterStatus::kFixedByMask;
+  };
+  for (const char* name : {"tool_tx_m", "tool_ty_m", "tool_tz_m"}) CHECK(status(name) == cal::ParameterStatus::kFree);
+  for (const char* name : {"dalpha6_rad", "da6_m", "dd6_m", "dtheta6_rad"}) {
+    INFO(name);
+    CHECK(status(name) == cal::ParameterStatus::kMerged);
+  }
+  CHECK(r.free_parameters.size() == 27);  // 4R + 2P + 3 for a point target (Everett et al.)
+}
+
+TEST_CASE("all six identifiers run on the tracker problem (3 reflectors, compliance, Huber)", "[calibration_io]") {
+  const cal::TrackerModel truth = cal::test::trueModel(3, true, false);
+  cal::TrackerModel compliant = truth;
+  compliant.has_compliance = true;
+  compliant.compliance_rad_per_m = {2e-3, 4e-3, 6e-3};
+  const cal::MeasurementSet train = cal::test::measure(compliant, 25, 23, 0.01e-3);
+  cal::TrackerCalibrationOptions o;
+  o.terms = cal::TermSet::kGeometricCompliance;
+  o.huber_threshold_m = 0.05e-3;
+  o.max_iterations = 80;  // keeps the metaheuristics (×IRLS rounds) short; GA share scaled
+  for (const std::string& method : cal::methodNames()) {
+    o.method = method;
+    const cal::TrackerCalibrationResult r = cal::calibrateTracker(truth.nominal, train, {}, o);
+    INFO(r.summary.BriefReport());
+    CHECK(r.summary.method == method);
+    CHECK(r.free_parameters.size() == 36);  // 27 + 6 for SMRs 2, 3 + 3 compliance terms
+    const double rmse = cal::errorMetrics(r.train_errors_m).rmse_m;
+    CHECK(std::isfinite(rmse));
+    CHECK(rmse < r.registration.rmse_m);  // every method improves on the registered nominal
+    if (method == "LM" || method == "ILM" || method == "CILM") CHECK(rmse < 0.02e-3);  // the noise
+  }
+}
+
+TEST_CASE("IdentificationProblem Jacobian (3 reflectors, compliance, gains, weights) matches central differences", "[calibration_io]") {
   const cal::TrackerModel truth = cal::test::trueModel(3, true, true);
   const cal::MeasurementSet data = cal::test::measure(truth, 15, 15);
   cal::TrackerModel start = truth;
@@ -108,7 +166,7 @@ TEST_CASE("TrackerProblem Jacobian matches central differences", "[calibration_i
   start.compliance_rad_per_m = {};
   cal::ParameterMask mask;
   mask.base = mask.tool = true;
-  cal::TrackerProblem p(start, data, {}, mask, {.compliance = true, .joint_gain = true});
+  cal::IdentificationProblem p(start, data, {}, mask, {.compliance = true, .joint_gain = true});
   p.setWeights(std::vector<double>(data.size(), 0.7));
   cal::Rng rng(5);
   Eigen::VectorXd x(p.numParameters());
@@ -143,7 +201,6 @@ TEST_CASE("Huber IRLS reports gross outliers and resists them", "[calibration_io
   const double plain = cal::errorMetrics(cal::predictionErrors(cal::calibrateTracker(truth.nominal, train, {}, o).model, test)).rmse_m;
   o.huber_threshold_m = 0.05e-3;
   const cal::TrackerCalibrationResult r = cal::calibrateTracker(truth.nominal, train, {}, o);
-  CHECK(r.solver == "TrackerProblem");
   const double robust = cal::errorMetrics(cal::predictionErrors(r.model, test)).rmse_m;
   CHECK(robust < 0.3 * plain);
   REQUIRE(r.outliers.size() >= bad.size());
