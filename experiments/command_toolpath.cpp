@@ -308,6 +308,21 @@ std::string groupLabel(const GroupRun& run) {
   return fmt::format("compensated, {} ({})", run.name, run.method);
 }
 
+// The legend sits in the top-right corner of the plot: extend the y range above the data by
+// `headroom` (fraction of the data's y span) so it covers no curve.
+void leaveRoomForLegend(metrology::io::LinePlot& plot, double headroom) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const metrology::io::Series& s : plot.series) {
+    for (double y : s.y) {
+      lo = std::min(lo, y);
+      hi = std::max(hi, y);
+    }
+  }
+  if (!(hi > lo)) return;
+  const double span = hi - lo;
+  plot.y_range = std::make_pair(lo - 0.05 * span, hi + headroom * span);
+}
+
 // Fig 7: top view of the serpentine path and the profile of the central line, the deviation of
 // every executed path from the theoretical one multiplied by `k`.
 void writeFig7(const fs::path& dir, const tp::Path& path, const std::vector<GroupRun>& runs,
@@ -348,6 +363,8 @@ void writeFig7(const fs::path& dir, const tp::Path& path, const std::vector<Grou
   for (const tp::DwellPoint& p : path.points) theory.push_back(p.position_m);
   add("theoretical", theory);
   for (const GroupRun& run : runs) add(groupLabel(run), partPositions(run, world_T_part));
+  leaveRoomForLegend(top, 0.6);
+  leaveRoomForLegend(profile, 0.9);
   metrology::io::writeLinePlotPng(top, dir / "fig7_path_top.png");
   metrology::io::writeLinePlotPng(profile, dir / "fig7_path_profile.png");
 }
