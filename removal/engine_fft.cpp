@@ -129,8 +129,12 @@ class FftEngine {
   static constexpr Eigen::Index kTile = 8;    ///< fine tile side [px]
   static constexpr Eigen::Index kCoarse = 4;  ///< fine tiles per coarse tile side
 
-  /// The plan of an ny × nx box (made on first use; one per distinct slice extent).
+  /// The plan of an ny × nx box (made on first use; one per distinct slice extent). A path
+  /// whose slices keep changing extent would pile up plans: beyond kMaxPlans they are dropped
+  /// and rebuilt on demand (a raster needs 2–6).
   BoxPlan& plan(Eigen::Index ny, Eigen::Index nx) {
+    static constexpr std::size_t kMaxPlans = 8;
+    if (plans_.size() >= kMaxPlans && plans_.find({ny, nx}) == plans_.end()) plans_.clear();
     auto& slot = plans_[{ny, nx}];
     if (!slot) {
       slot = std::make_unique<BoxPlan>(kernel_, ny, nx, options_.engine.fft_measure, tilt_,

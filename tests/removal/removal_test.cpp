@@ -450,6 +450,10 @@ TEST_CASE("engines A and B agree on a Φ40 mm part with path errors", "[removal]
         Approx(a.pressure.partial_contact_points).epsilon(0.05));
   CHECK(a.pressure.lift_off_points == b.pressure.lift_off_points);
   CHECK(a.pressure.contact_points == b.pressure.contact_points);
+  // Bit-reproducible: the same run again gives the same bits.
+  o.engine.type = EngineType::kFft;
+  const SimulationResult b2 = simulate(o, part, path, errors);
+  CHECK((b2.removal_m == b.removal_m).all());
 }
 
 TEST_CASE("options validation names the field", "[removal][options]") {
