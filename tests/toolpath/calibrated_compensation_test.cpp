@@ -220,7 +220,7 @@ TEST_CASE("over random training draws the part gains the workspace factor with t
   }
 }
 
-TEST_CASE("one SMR leaves the tool tilt unobserved; a second SMR on the tool observes it",
+TEST_CASE("one SMR leaves the tool tilt unobserved, a second SMR on the tool observes it",
           "[execution][calibration]") {
   constexpr double kTool = 0.25;
   const calib::PaperScenario scenario = scenarioWithSmrAt(kTool);
