@@ -183,8 +183,9 @@ TEST_CASE("compensation with the best identified model reduces the rms path erro
        << part.bc.en_rms_m * 1e3 << " -> " << part.comp.en_rms_m * 1e3 << " mm");
   // Measured (scenario defaults but the SMR at 250 mm, 2026-12-14): best = CILM, workspace test
   // RMSE 0.996 → 0.309 mm (3.23×); over the Exp I aperture the position rms 0.863 → 0.241 mm
-  // (3.58×), e_n rms 0.506 → 0.141 mm. The part (at x = 1.2 m, tool down) is easier than the
-  // whole 1400 × 2000 × 900 mm box with ±30° tool tilts the workspace factor averages over.
+  // (3.58×), e_n rms 0.506 → 0.141 mm. This training set (the first 120 poses, as in the
+  // experiments pipeline) is a favourable one: over random 120-pose draws the part gains the
+  // workspace factor only on average (next test).
   CHECK(part.gain() >= best.workspace_gain);
   CHECK(part.comp.en_rms_m < part.bc.en_rms_m / best.workspace_gain);
 }
