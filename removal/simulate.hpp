@@ -36,7 +36,7 @@ struct EngineOptions {
   int snapshot_every_passes = 1;
   /// Plan FFTs with FFTW_MEASURE (slower planning, faster execution). Off by default: engine B
   /// executes a few hundred FFTs over several box sizes, and measuring their plans costs more
-  /// than it saves (Exp I group: 6.3 s with FFTW_ESTIMATE, 14.7 s with FFTW_MEASURE, see
+  /// than it saves (Exp I group: ≈ 6 s with FFTW_ESTIMATE, 16 s with FFTW_MEASURE, see
   /// BENCHMARKS.md); FFTW_MEASURE plans may also differ run to run (not bit-reproducible).
   bool fft_measure = false;
 
