@@ -85,6 +85,10 @@ void setCounters(benchmark::State& state, const SimulationResult& r) {
   state.counters["exact_points"] = static_cast<double>(r.summary.exact_points);
   state.counters["partial_points"] = static_cast<double>(r.pressure.partial_contact_points);
   state.counters["ffts"] = static_cast<double>(r.summary.fft_executions);
+  state.counters["p_mean_kPa"] = r.pressure.mean_pressure_Pa * 1e-3;
+  state.counters["p_on_part_kPa"] = r.pressure.mean_on_part_pressure_Pa * 1e-3;
+  state.counters["overhang_points"] = static_cast<double>(r.pressure.overhang_points);
+  state.counters["lifted_frac"] = r.pressure.mean_lifted_fraction;
 }
 
 void BM_ExperimentIGroup_EngineB(benchmark::State& state) {

@@ -177,6 +177,7 @@ ContactOutcome removeExact(const PadKernel& k, const PreparedDwell& d, const Gri
   out.contact = true;
   const double p0 = d.force_N / (sum_a * dA);
   out.nominal_pressure_Pa = p0;
+  out.contact_fraction = sum_a * dA / k.area_m2;
   const double mean_hu = sum_ah / sum_a;
   const double cx_bar = sum_ax / sum_a, cy_bar = sum_ay / sum_a;
   double q_min = p0;
@@ -206,11 +207,14 @@ ContactOutcome removeExact(const PadKernel& k, const PreparedDwell& d, const Gri
     }
   }
   const double scale = k_p * d.dt_s;
+  double lifted = 0.0;
   for (const ExactScratch::Pixel& px : pixels) {
+    if (px.q + offset <= 0.0) lifted += px.a;
     const double dz = scale * std::max(0.0, px.q + offset) * px.b;
     removal(px.iy, px.ix) += dz;
     if (surface) (*surface)(px.iy, px.ix) -= dz;
   }
+  out.lifted_fraction = lifted / sum_a;
   return out;
 }
 
@@ -240,7 +244,15 @@ void EngineState::record(const PreparedDwell& d, const ContactOutcome& outcome) 
   pressure.max_nominal_pressure_Pa =
       std::max(pressure.max_nominal_pressure_Pa, outcome.nominal_pressure_Pa);
   pressure.mean_pressure_Pa += d.dt_s * outcome.nominal_pressure_Pa;
+  pressure.mean_contact_fraction += d.dt_s * outcome.contact_fraction;
+  pressure.mean_lifted_fraction += d.dt_s * outcome.lifted_fraction;
   pressure_time_weight += d.dt_s;
+  if (outcome.contact_fraction < 0.99) {
+    ++pressure.overhang_points;
+  } else {
+    pressure.mean_on_part_pressure_Pa += d.dt_s * outcome.nominal_pressure_Pa;
+    on_part_time_weight += d.dt_s;
+  }
 }
 
 namespace {
@@ -360,7 +372,14 @@ SimulationResult runPasses(
     st.summary.message = fmt::format("completed {} passes, {} dwell points", passes_done,
                                      st.summary.dwell_points);
   }
-  if (st.pressure_time_weight > 0.0) st.pressure.mean_pressure_Pa /= st.pressure_time_weight;
+  if (st.pressure_time_weight > 0.0) {
+    st.pressure.mean_pressure_Pa /= st.pressure_time_weight;
+    st.pressure.mean_contact_fraction /= st.pressure_time_weight;
+    st.pressure.mean_lifted_fraction /= st.pressure_time_weight;
+  }
+  if (st.on_part_time_weight > 0.0) {
+    st.pressure.mean_on_part_pressure_Pa /= st.on_part_time_weight;
+  }
 
   result.final_surface = surfaceFromState(st, initial_surface);
   result.removal_m = initial_surface.valid.select(extract(st.removal, initial_surface, st.canvas),

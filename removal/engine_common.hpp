@@ -79,6 +79,8 @@ struct ContactOutcome {
   bool contact = false;             ///< the pad touched valid material with F > 0
   bool partial = false;             ///< p ≥ 0 clamp active (re-balanced)
   double nominal_pressure_Pa = 0.0; ///< F/A_c
+  double contact_fraction = 0.0;    ///< A_c / pad area
+  double lifted_fraction = 0.0;     ///< share of A_c (χ-weighted) where p = 0
 };
 
 /// Whether the blended footprint of `d` fits in the canvas (else it cannot touch the part).
@@ -108,7 +110,8 @@ struct EngineState {
   Grid h;        ///< current surface on the canvas (valid pixels only)
   Grid removal;  ///< cumulative removal on the canvas
   PressureStats pressure;
-  double pressure_time_weight = 0.0;  ///< Σ dt over contacts (for the mean pressure)
+  double pressure_time_weight = 0.0;  ///< Σ dt over contacts (for the means)
+  double on_part_time_weight = 0.0;   ///< Σ dt over contacts without overhang
   SimulationSummary summary;
   void record(const PreparedDwell& d, const ContactOutcome& outcome);
 };

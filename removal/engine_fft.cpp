@@ -237,7 +237,7 @@ class FftEngine {
   /// *partial is set when some pixel lifts.
   double contactOffset(const PointField& f, const detail::PreparedDwell& d,
                        const detail::Canvas& c, const Rect& box, double k_w, double target,
-                       bool* partial) {
+                       bool* partial, double* lifted_a) {
     const PadKernel& k = kernel_;
     const Eigen::Index bx0 = f.ix0 - k.half_x, bx1 = f.ix0 + 1 + k.half_x;
     const Eigen::Index by0 = f.iy0 - k.half_y, by1 = f.iy0 + 1 + k.half_y;
@@ -315,9 +315,10 @@ class FftEngine {
     }
     const double scale = options_.process.preston_m2_per_N * d.dt_s;
     for (const TailPixel& px : tail_) {
-      if (px.q + offset < 0.0) {
+      if (px.q + offset <= 0.0) {
         correction_(px.iy - box.y0, px.ix - box.x0) -= scale * (px.q + offset) * px.b;
-        *partial = true;
+        *lifted_a += px.a;
+        *partial = *partial || px.q + offset < 0.0;
       }
     }
     return offset;
@@ -430,7 +431,9 @@ class FftEngine {
       f.base = p0 - k_w * sum_h / a_c - f.g.dot(centroid);
       f.sum_a = a_c / dA;
       bool partial = false;
-      const double offset = contactOffset(f, d, c, box, k_w, d.force_N / dA, &partial);
+      double lifted_a = 0.0;
+      const double offset =
+          contactOffset(f, d, c, box, k_w, d.force_N / dA, &partial, &lifted_a);
       if (partial) ++st.summary.exact_points;
       const double base = f.base + offset;
       for (int cy = 0; cy < 2; ++cy) {
@@ -448,7 +451,7 @@ class FftEngine {
           }
         }
       }
-      st.record(d, {true, partial, p0});
+      st.record(d, {true, partial, p0, a_c / kernel_.area_m2, lifted_a / f.sum_a});
     }
 
     // R = k_p·valid·[D_w ⊛ K + D_gx ⊛ ρ_xK + D_gy ⊛ ρ_yK + k_w·h_u·(D_t ⊛ K)] + the lifted-pixel

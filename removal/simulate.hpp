@@ -73,6 +73,19 @@ struct PressureStats {
   long lift_off_points = 0;             ///< points with F = 0 (e_n ≥ δ0)
   long partial_contact_points = 0;      ///< points where p ≥ 0 clamped and re-balanced
   long off_part_points = 0;             ///< points whose pad missed the part entirely
+  /// Points whose pad overhangs the part edge (A_contact < 99 % of the pad area): their F/A_c
+  /// grows without bound as the overlap shrinks and dominates mean_pressure_Pa on paths whose
+  /// overrun takes the pad off the part.
+  long overhang_points = 0;
+  /// Dwell-time-weighted mean over contacts of A_contact / pad area (1 = the pad fully on the
+  /// part).
+  double mean_contact_fraction = 0.0;
+  /// Dwell-time-weighted mean over contacts of the share of A_contact where p = 0 (lifted by
+  /// tilt, ripple or a low force; 0 in full contact).
+  double mean_lifted_fraction = 0.0;
+  /// Dwell-time-weighted mean of F/A_contact over the points with the pad fully on the part
+  /// (not overhanging) [Pa]; 0 if there are none.
+  double mean_on_part_pressure_Pa = 0.0;
 };
 
 enum class Termination {

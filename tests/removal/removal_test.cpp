@@ -342,6 +342,9 @@ TEST_CASE("partial contact starts at k_t·δθ·R = F/A and keeps Σ p dA = F", 
     o.engine.type = engine;
     const SingleDwell below = singleTiltedDwell(o, 0.999 * threshold, 0.0);
     CHECK(below.result.pressure.partial_contact_points == 0);
+    CHECK(below.result.pressure.mean_lifted_fraction == 0.0);
+    CHECK(below.result.pressure.mean_contact_fraction == Approx(1.0).epsilon(1e-9));
+    CHECK(below.result.pressure.overhang_points == 0);
     CHECK(*std::min_element(below.p.begin(), below.p.end()) > 0.0);
     for (const double factor : {1.001, 4.0}) {
       INFO("tilt / threshold " << factor);
@@ -362,6 +365,57 @@ TEST_CASE("partial contact starts at k_t·δθ·R = F/A and keeps Σ p dA = F", 
   CHECK(ra(c, c - 36) == 0.0);  // x = −9 mm
   CHECK(ra(c, c + 36) > 0.0);
   CHECK((ra - b.result.removal_m).abs().maxCoeff() < 1e-12 * ra.abs().maxCoeff());
+  // The lifted share of the pad: the χ-weighted area where p = 0, the same in both engines.
+  double lifted = 0.0, total = 0.0;
+  for (std::size_t i = 0; i < a.p.size(); ++i) {
+    total += a.chi[i];
+    if (a.p[i] == 0.0) lifted += a.chi[i];
+  }
+  CHECK(a.result.pressure.mean_lifted_fraction == Approx(lifted / total).epsilon(1e-12));
+  CHECK(a.result.pressure.mean_lifted_fraction > 0.1);
+  CHECK(b.result.pressure.mean_lifted_fraction ==
+        Approx(a.result.pressure.mean_lifted_fraction).epsilon(1e-9));
+}
+
+TEST_CASE("a pad overhanging the part edge carries F on the overlap: F/A_c, counted as overhang",
+          "[removal][edge]") {
+  SimulationOptions o = smallToolOptions();  // Φ20, 5 kPa
+  const double dx = 0.25e-3;
+  const metrology::Surface part = flatSquare(15e-3, dx);
+  toolpath::Path path;
+  path.feed_m_per_s = 5e-3;
+  toolpath::DwellPoint pt;
+  pt.dwell_s = 1.0;
+  pt.position_m = Eigen::Vector3d(15e-3, 0.0, 0.0);  // pad centre on the +x edge column
+  path.points.push_back(pt);
+  const PadKernel k = makePadKernel(o.tool, path.feed_m_per_s, dx, dx);
+  // The pad's columns ix ≤ centre lie on the part: χ summed over them.
+  double on_part = 0.0, on_part_speed = 0.0;
+  for (Eigen::Index ky = 0; ky < k.weight.rows(); ++ky) {
+    for (Eigen::Index kx = 0; kx <= k.half_x; ++kx) {
+      on_part += k.weight(ky, kx);
+      on_part_speed += k.speed_weight(ky, kx);
+    }
+  }
+  const double fraction = on_part * dx * dx / k.area_m2;
+  // Half the pad plus half its centre column (dx·2R of πR²).
+  CHECK(fraction == Approx(0.5 + dx / (std::numbers::pi * o.tool.padRadius())).epsilon(1e-3));
+  for (const EngineType engine : {EngineType::kFft, EngineType::kExact}) {
+    INFO("engine " << static_cast<int>(engine));
+    o.engine.type = engine;
+    const SimulationResult r = simulate(o, part, path);
+    CHECK(r.pressure.overhang_points == 1);
+    CHECK(r.pressure.mean_contact_fraction == Approx(fraction).epsilon(1e-9));
+    CHECK(r.pressure.mean_pressure_Pa ==
+          Approx(o.tool.pneumatic_force_N / (fraction * k.area_m2)).epsilon(1e-9));
+    CHECK(r.pressure.mean_on_part_pressure_Pa == 0.0);
+    CHECK(r.pressure.partial_contact_points == 0);
+    // Mass balance on the overlap: volume = k_p·F·v̄_overlap·dt.
+    CHECK(r.summary.passes.back().removed_volume_m3 ==
+          Approx(o.process.preston_m2_per_N * o.tool.pneumatic_force_N *
+                 (on_part_speed / on_part) * pt.dwell_s)
+              .epsilon(1e-9));
+  }
 }
 
 TEST_CASE("mass balance: removed volume = Σ k_p·F·v̄·dt in full contact", "[removal][mass]") {
