@@ -33,6 +33,18 @@ Eigen::VectorXd dampedStep(const Linearisation& lin, double mu) {
   return -M.ldlt().solve(lin.g);
 }
 
+// Residuals and RMS at the start x, recorded as iteration 0; false (Summary finished as a
+// failure) when the objective is not finite there.
+bool startAt(SolveTracker& t, const Eigen::VectorXd& x, Eigen::VectorXd* r, double* cost) {
+  t.problem().residuals(x, r);
+  t.countEvaluations(1);
+  *cost = t.problem().residualRms(*r);
+  t.record(0, x, *cost);
+  if (std::isfinite(*cost)) return true;
+  t.finish(Termination::kFailure, "objective not finite at the start", x, *cost);
+  return false;
+}
+
 // Shared loop of LM and ILM; they differ only in the damping update (a policy, STYLE.md §5).
 // Each iteration computes one Jacobian and tries steps until one lowers the cost.
 template <typename DampingRule>
@@ -43,14 +55,8 @@ Summary runLm(const char* name, const CommonOptions& common, double tau, double 
   SolveTracker t(problem, common, name, &summary);
   const Eigen::VectorXd& s = problem.columnScales();
   Eigen::VectorXd r, r_new;
-  problem.residuals(*x, &r);
-  t.countEvaluations(1);
-  double cost = problem.residualRms(r);
-  t.record(0, *x, cost);
-  if (!std::isfinite(cost)) {
-    t.finish(Termination::kFailure, "objective not finite at the start", *x, cost);
-    return summary;
-  }
+  double cost = 0.0;
+  if (!startAt(t, *x, &r, &cost)) return summary;
   double mu = -1.0;
   double nu = 2.0;
   constexpr int kMaxRejections = 60;
@@ -138,14 +144,8 @@ Summary solveCilm(const CilmOptions& o, const IdentificationProblem& problem, Ei
   SolveTracker t(problem, o.common, "CILM", &summary);
   const Eigen::VectorXd& s = problem.columnScales();
   Eigen::VectorXd r_k, r_k1;
-  problem.residuals(*x, &r_k);
-  t.countEvaluations(1);
-  double cost_k = problem.residualRms(r_k);
-  t.record(0, *x, cost_k);
-  if (!std::isfinite(cost_k)) {
-    t.finish(Termination::kFailure, "objective not finite at the start", *x, cost_k);
-    return summary;
-  }
+  double cost_k = 0.0;
+  if (!startAt(t, *x, &r_k, &cost_k)) return summary;
   Eigen::VectorXd best_x = *x;
   double best_cost = cost_k;
   double mu = -1.0;

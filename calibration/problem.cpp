@@ -390,26 +390,23 @@ void IdentificationProblem::residualBlock(const Eigen::VectorXd& x, int i, Eigen
   for (int k = 0; k < numParameters(); ++k) J->col(k) = sw * Jb.col(free_[static_cast<std::size_t>(k)]);
 }
 
-std::vector<double> IdentificationProblem::trainErrors(const Eigen::VectorXd& x) const {
+std::vector<double> IdentificationProblem::errorsOn(const Eigen::VectorXd& x, const MeasurementSet& set) const {
   const TrackerModel mdl = model(x);
-  std::vector<double> out(train_.size());
+  std::vector<double> out(set.size());
   Eigen::Vector3d e;
-  for (std::size_t i = 0; i < train_.size(); ++i) {
-    pointResidual(mdl, train_[i], &e, nullptr);
+  for (std::size_t i = 0; i < set.size(); ++i) {
+    pointResidual(mdl, set[i], &e, nullptr);
     out[i] = e.norm();
   }
   return out;
 }
 
+std::vector<double> IdentificationProblem::trainErrors(const Eigen::VectorXd& x) const {
+  return errorsOn(x, train_);
+}
+
 std::vector<double> IdentificationProblem::testErrors(const Eigen::VectorXd& x) const {
-  const TrackerModel mdl = model(x);
-  std::vector<double> out(test_.size());
-  Eigen::Vector3d e;
-  for (std::size_t i = 0; i < test_.size(); ++i) {
-    pointResidual(mdl, test_[i], &e, nullptr);
-    out[i] = e.norm();
-  }
-  return out;
+  return errorsOn(x, test_);
 }
 
 double IdentificationProblem::cost(const Eigen::VectorXd& x) const {

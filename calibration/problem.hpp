@@ -167,6 +167,7 @@ class IdentificationProblem {
   // Unweighted residual and, if J_full != nullptr, its Jacobian over the whole layout.
   void pointResidual(const TrackerModel& model, const Measurement& m, Eigen::Vector3d* e,
                      Eigen::Matrix<double, 3, Eigen::Dynamic>* J_full) const;
+  std::vector<double> errorsOn(const Eigen::VectorXd& x, const MeasurementSet& set) const;
   void selectFree(const ParameterMask& mask, const ProblemTerms& terms, const ProblemOptions& options);
 
   TrackerModel start_;
