@@ -13,14 +13,12 @@
 #include "calibration/problem.hpp"
 #include "calibration/random.hpp"
 #include "calibration/scenario.hpp"
+#include "calibration/tracker_model.hpp"
 #include "kinematics/forward_kinematics.hpp"
-#include "kinematics/jacobians.hpp"
 #include "toolpath/execution.hpp"
 #include "toolpath/raster.hpp"
 
 #include <catch2/catch.hpp>
-
-#include <Eigen/SVD>
 
 #include <numeric>
 
@@ -108,58 +106,6 @@ PartErrors runPart(const tp::Path& path, const calib::PaperScenario& s,
   return {tp::pathErrorStatistics(path, bc), tp::pathErrorStatistics(path, comp)};
 }
 
-// Layout entries a position-only calibration can carry (kinematics/parameters.hpp): the DH errors
-// and the Hayati β2, without the exactly redundant Δd2 (≡ Δd3 with β2) and Δθ6 (spin about the
-// tool axis, moves no reflector on it) — the same choice as calibration::ParameterMask::Paper().
-std::vector<int> jointCandidates(const kin::RobotModel& nominal) {
-  std::vector<int> out;
-  for (int i = 0; i < kin::param::kBeta; ++i) {
-    if (i != kin::param::kD + 1 && i != kin::param::kTheta + 5) out.push_back(i);
-  }
-  for (int j = 0; j < kin::kNumJoints; ++j) {
-    if (nominal.joints[static_cast<std::size_t>(j)].hayati) out.push_back(kin::param::kBeta + j);
-  }
-  return out;
-}
-
-// Gauss–Newton on the world-frame positions of several reflectors per pose: column-scaled,
-// truncated-SVD steps (relative singular values below 1e-3 are dropped: the collinear pairs).
-// Returns the identified layout error δ (model = perturbed(nominal, δ)) and the rank used.
-std::pair<kin::ParamVector, int> identifyWithReflectors(
-    const kin::RobotModel& nominal, const std::vector<kin::JointVector>& qs,
-    const std::vector<Eigen::Vector3d>& reflectors,
-    const std::vector<std::vector<Eigen::Vector3d>>& measured) {
-  const std::vector<int> cols = jointCandidates(nominal);
-  const auto n_cols = static_cast<Eigen::Index>(cols.size());
-  kin::ParamVector delta = kin::ParamVector::Zero();
-  int rank = 0;
-  for (int iteration = 0; iteration < 6; ++iteration) {
-    const auto rows = static_cast<Eigen::Index>(3 * qs.size() * reflectors.size());
-    Eigen::MatrixXd J(rows, n_cols);
-    Eigen::VectorXd r(rows);
-    Eigen::Index row = 0;
-    for (std::size_t k = 0; k < reflectors.size(); ++k) {
-      kin::RobotModel model = nominal;
-      model.flange_T_tool = kin::Pose::Identity();
-      model.flange_T_tool.translation() = reflectors[k];
-      model = kin::perturbed(model, delta);
-      for (std::size_t i = 0; i < qs.size(); ++i, row += 3) {
-        r.segment<3>(row) = kin::toolPosition(model, qs[i]) - measured[k][i];
-        const kin::PositionParamJacobian Jp = kin::positionParameterJacobian(model, qs[i]);
-        for (Eigen::Index c = 0; c < n_cols; ++c) J.col(c).segment<3>(row) = Jp.col(cols[static_cast<std::size_t>(c)]);
-      }
-    }
-    const Eigen::VectorXd scale = J.colwise().norm().cwiseInverse().transpose();
-    Eigen::JacobiSVD<Eigen::MatrixXd> svd(J * scale.asDiagonal(),
-                                          Eigen::ComputeThinU | Eigen::ComputeThinV);
-    svd.setThreshold(1e-3);
-    rank = static_cast<int>(svd.rank());
-    const Eigen::VectorXd step = scale.asDiagonal() * svd.solve(r);
-    for (Eigen::Index c = 0; c < n_cols; ++c) delta[cols[static_cast<std::size_t>(c)]] -= step[c];
-  }
-  return {delta, rank};
-}
-
 }  // namespace
 
 TEST_CASE("compensation with the best identified model reduces the rms path error over the part "
@@ -241,35 +187,50 @@ TEST_CASE("one SMR leaves the tool tilt unobserved, a second SMR on the tool obs
       runPart(path, scenario, problem.applyJointErrors(scenario.nominal, cilm.x), kTool);
   const PartErrors truth = runPart(path, scenario, scenario.truth.geometric, kTool);
 
-  // A second nest on the tool, 100 mm up its axis, measured at the same 120 training poses
-  // (true robot, same tracker noise, world frame).
+  // A second nest on the tool, 100 mm up its axis, measured by the tracker at the same 120
+  // training poses (true robot, same noise level): the calibration module's multi-reflector
+  // problem (reflector centres known, ParameterMask::Paper()), identified with CILM.
   const std::vector<Eigen::Vector3d> reflectors = {{0.0, 0.0, kTool}, {0.0, 0.0, kTool - 0.1}};
-  std::vector<kin::JointVector> qs;
-  for (int i = 0; i < 120; ++i) qs.push_back(scenario.measurements[static_cast<std::size_t>(i)].q_rad);
+  const kin::Pose tracker_T_world = scenario.world_T_tracker.inverse();
   calib::Rng rng(5);
-  const double sigma = scenario.tracker_noise_m;
-  std::vector<std::vector<Eigen::Vector3d>> measured(reflectors.size());
-  for (std::size_t k = 0; k < reflectors.size(); ++k) {
-    for (const kin::JointVector& q : qs) {
-      const kin::Pose world_T_flange = kin::toolPose(scenario.truth, q) * scenario.flange_T_smr.inverse();
-      const Eigen::Vector3d noise(rng.normal(), rng.normal(), rng.normal());
-      measured[k].push_back(world_T_flange * reflectors[k] + sigma * noise);
-    }
+  calib::MeasurementSet train(problem.train()), test(problem.test());
+  for (int i = 0; i < 120; ++i) {
+    const kin::JointVector& q = scenario.measurements[static_cast<std::size_t>(i)].q_rad;
+    const kin::Pose world_T_flange = kin::toolPose(scenario.truth, q) * scenario.flange_T_smr.inverse();
+    calib::Measurement m;
+    m.q_rad = q;
+    m.reflector = 1;
+    const Eigen::Vector3d noise(rng.normal(), rng.normal(), rng.normal());
+    m.tracker_p_smr_m = tracker_T_world * (world_T_flange * reflectors[1]) +
+                        scenario.tracker_noise_m * noise;
+    train.push_back(m);
   }
-  const int rank_one =
-      identifyWithReflectors(scenario.nominal, qs, {reflectors[0]}, {measured[0]}).second;
-  const auto [delta_two, rank_two] = identifyWithReflectors(scenario.nominal, qs, reflectors, measured);
-  const PartErrors two = runPart(path, scenario, kin::perturbed(scenario.nominal, delta_two), kTool);
+  calib::TrackerModel start;
+  start.nominal = start.identified = scenario.trackerNominal();
+  start.flange_p_smr_m = reflectors;
+  const calib::IdentificationProblem two_smr(start, train, test, calib::ParameterMask::Paper());
+  Eigen::VectorXd x2 = Eigen::VectorXd::Zero(two_smr.numParameters());
+  REQUIRE(calib::solve(calib::defaultOptions("CILM"), two_smr, &x2).converged());
+  kin::RobotModel model_two = two_smr.model(x2).identified;
+  model_two.world_T_base = scenario.world_T_tracker * model_two.world_T_base;  // tracker → world
+  const PartErrors two = runPart(path, scenario, model_two, kTool);
+  const int free_one = problem.numParameters();
+  const int free_two = two_smr.numParameters();
   INFO("tilt rms over the part [mrad]: BC " << one.bc.tilt_rms_rad * 1e3 << ", CILM one SMR "
        << one.comp.tilt_rms_rad * 1e3 << ", two SMRs " << two.comp.tilt_rms_rad * 1e3
        << ", true geometry " << truth.comp.tilt_rms_rad * 1e3 << "; position gain one SMR "
-       << one.gain() << ", two SMRs " << two.gain() << "; rank " << rank_one << " -> " << rank_two);
+       << one.gain() << ", two SMRs " << two.gain() << "; free parameters " << free_one << " -> "
+       << free_two);
   // Measured (2026-12-14): tilt rms BC 0.94 mrad, CILM with one SMR 1.19 mrad (worse than BC:
   // true Δa5 = 0.19 mm and Δd5 = 0.37 mm become angles, ≈ 0.4 and 0.8 mrad over d6 + L = 444 mm),
-  // two SMRs 0.21 mrad, true geometry 0.16 mrad (the non-geometric part: compliance, gears);
-  // rank 21 → 23; position gain 3.58× (CILM, one SMR) and 3.48× (two SMRs).
-  CHECK(rank_one == problem.numParameters());  // the calibration module's reduction
-  CHECK(rank_two == rank_one + 2);             // the two wrist pairs separate
+  // CILM with two SMRs 0.19 mrad, true geometry 0.16 mrad (the non-geometric part: compliance,
+  // gears); free parameters 21 → 23; position gain 3.58× (one SMR) and 3.50× (two SMRs).
+  CHECK(free_two == free_one + 2);  // the two wrist pairs separate…
+  for (const calib::ParameterReport& e : two_smr.identifiability().parameters) {
+    if (e.index == kin::param::kA + 4 || e.index == kin::param::kD + 4) {
+      CHECK(e.status == calib::ParameterStatus::kFree);  // …Δa5 and Δd5 are identified
+    }
+  }
   CHECK(one.comp.tilt_rms_rad > one.bc.tilt_rms_rad);
   CHECK(two.comp.tilt_rms_rad < 0.3 * one.bc.tilt_rms_rad);
   CHECK(two.comp.tilt_rms_rad < 1.5 * truth.comp.tilt_rms_rad);
