@@ -15,6 +15,7 @@ PACKAGES=(
   libeigen3-dev libfftw3-dev libhdf5-dev libopencv-dev
   catch2 libcli11-dev libfmt-dev libtomlplusplus-dev nlohmann-json3-dev
   libplplot-dev plplot-driver-cairo libbenchmark-dev
+  chromium  # the report test renders the page headless
 )
 
 log() { printf '[run.sh] %s\n' "$*" >&2; }
@@ -47,54 +48,17 @@ build() {
   log "build finished in $((SECONDS - start)) s"
 }
 
-# The main job. Until `smoothsim experiment run all` (issue 8) exists, this runs every stage of the
-# pipeline that does exist, each into its own folder of out/, and says what it ran and skipped.
+# The main job: Experiments I-III end to end at default fidelity into out/experiments (summary.json,
+# experiments.h5, report/index.html); the command prints our table beside the paper's and the
+# report's path. Then the calibration comparison (paper Fig 4-6, Table 4) into out/calibration.
 run_experiments() {
-  local bin="$BUILD_DIR/bin/smoothsim" ran=() skipped=()
+  local bin="$BUILD_DIR/bin/smoothsim" start=$SECONDS
   mkdir -p out
-  # has CMD [SUB]: the subcommand is listed in its parent's --help (CLI11 prints "  name  text").
-  has() {
-    local parent=("${@:1:$#-1}") name="${!#}"
-    "$bin" "${parent[@]}" --help 2>/dev/null | grep -Eq "^[[:space:]]+${name}([[:space:]]|$)"
-  }
-  if has experiment run; then
-    "$bin" experiment run all --out out/experiments
-    ran+=("experiment run all -> out/experiments")
-  else
-    skipped+=("Experiments I-III end to end (smoothsim experiment run; issue 8 not built yet)")
-    if has experiment calibration; then
-      "$bin" experiment calibration --out out/calibration
-      ran+=("calibration comparison (paper Fig 4-6, Table 4) -> out/calibration")
-    else
-      skipped+=("calibration comparison (smoothsim experiment calibration)")
-    fi
-    if has toolpath; then
-      for e in I II III; do
-        "$bin" toolpath --experiment "$e" --out "out/toolpath_$e"
-        ran+=("toolpath of Experiment $e (paper Fig 7-9) -> out/toolpath_$e")
-      done
-    else
-      skipped+=("toolpath execution and compensation (smoothsim toolpath)")
-    fi
-    if has simulate && [ -f experiments/configs/simulate_example.toml ]; then
-      "$bin" simulate --config experiments/configs/simulate_example.toml --out out/simulate
-      ran+=("removal simulation of experiments/configs/simulate_example.toml -> out/simulate")
-    else
-      skipped+=("removal simulation (smoothsim simulate)")
-    fi
-    if has measure && [ -f tests/data/sample_metropro.dat ]; then
-      "$bin" measure tests/data/sample_metropro.dat --out out/measure_sample
-      ran+=("metrology of the MetroPro sample -> out/measure_sample")
-    else
-      skipped+=("metrology (smoothsim measure)")
-    fi
-  fi
-  log "ran:"
-  for r in "${ran[@]}"; do log "  - $r"; done
-  if [ ${#skipped[@]} -gt 0 ]; then
-    log "not run (not built yet):"
-    for s in "${skipped[@]}"; do log "  - $s"; done
-  fi
+  log "Experiments I-III (default fidelity) -> out/experiments"
+  "$bin" experiment run all --out out/experiments
+  log "calibration comparison -> out/calibration"
+  "$bin" experiment calibration --out out/calibration
+  log "done in $((SECONDS - start)) s; open out/experiments/report/index.html"
 }
 
 case "${1:-}" in

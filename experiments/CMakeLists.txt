@@ -26,7 +26,7 @@ target_link_libraries(smoothsim_cli PRIVATE PkgConfig::HDF5 ${OpenCV_LIBS})
 
 # `experiment run`: the Experiments I-III pipeline, summary and report helpers (the config reader
 # reuses simulate's TOML parser, simulate_config.cpp, and needs toml++).
-target_sources(smoothsim_cli PRIVATE pipeline.cpp summary.cpp report.cpp)
+target_sources(smoothsim_cli PRIVATE pipeline.cpp fit.cpp summary.cpp report.cpp)
 
 # `simulate` (and `experiment run`): the TOML config parser, simulate_config.cpp, with toml++
 # from Debian's libtomlplusplus-dev.

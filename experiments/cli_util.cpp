@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include <unistd.h>
+
 #include <fmt/format.h>
 
 namespace smoothsim::cli {
@@ -39,5 +41,30 @@ std::vector<double> parseDoubleList(std::string_view text,
 }
 
 void printJson(const nlohmann::json& j) { std::puts(j.dump(2).c_str()); }
+
+std::function<void(const std::string&)> stderrProgress(bool quiet) {
+  if (quiet || !::isatty(::fileno(stderr))) return {};
+  return [](const std::string& s) {
+    std::fprintf(stderr, "\r\033[K%s", s.c_str());
+    std::fflush(stderr);
+  };
+}
+
+void clearProgress(const std::function<void(const std::string&)>& progress) {
+  if (progress) std::fprintf(stderr, "\r\033[K");
+}
+
+std::vector<std::string> experimentConfigFiles(const std::string& which, const std::string& dir) {
+  static const std::vector<std::pair<std::string, std::string>> kKnown{
+      {"I", "exp1.toml"}, {"II", "exp2.toml"}, {"III", "exp3.toml"}};
+  std::vector<std::string> files;
+  for (const auto& [id, file] : kKnown) {
+    if (which == "all" || which == id) files.push_back(dir + "/" + file);
+  }
+  if (files.empty()) {
+    throw std::invalid_argument("experiment '" + which + "': expected I, II, III or all");
+  }
+  return files;
+}
 
 }  // namespace smoothsim::cli

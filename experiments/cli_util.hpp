@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <functional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -18,5 +19,14 @@ std::vector<double> parseDoubleList(std::string_view text,
 
 /// Prints `j` to stdout, pretty (2 spaces), followed by a newline.
 void printJson(const nlohmann::json& j);
+
+/// A one-line progress display on stderr (each report overwrites the line), or an empty
+/// function when `quiet` or stderr is not a terminal. clearProgress() erases the line.
+std::function<void(const std::string&)> stderrProgress(bool quiet);
+void clearProgress(const std::function<void(const std::string&)>& progress);
+
+/// The config files of "I", "II", "III" or "all" in `dir` (exp1.toml, exp2.toml, exp3.toml).
+/// Throws std::invalid_argument on another name.
+std::vector<std::string> experimentConfigFiles(const std::string& which, const std::string& dir);
 
 }  // namespace smoothsim::cli

@@ -9,10 +9,9 @@
 #include <string>
 #include <vector>
 
-#include <unistd.h>
-
 #include <fmt/format.h>
 
+#include "experiments/cli_util.hpp"
 #include "experiments/commands.hpp"
 #include "experiments/pipeline.hpp"
 #include "experiments/report.hpp"
@@ -33,25 +32,9 @@ struct RunArgs {
 };
 
 void runCommand(const RunArgs& a) {
-  std::vector<std::string> files = a.configs;
-  if (files.empty()) {
-    const std::vector<std::pair<std::string, std::string>> known{
-        {"I", "exp1.toml"}, {"II", "exp2.toml"}, {"III", "exp3.toml"}};
-    for (const auto& [id, file] : known) {
-      if (a.which == "all" || a.which == id) files.push_back(a.config_dir + "/" + file);
-    }
-    if (files.empty()) {
-      throw std::invalid_argument("experiment '" + a.which + "': expected I, II, III or all");
-    }
-  }
-  const bool show = !a.quiet && ::isatty(::fileno(stderr));
-  ProgressFn progress;
-  if (show) {
-    progress = [](const std::string& s) {
-      std::fprintf(stderr, "\r\033[K%s", s.c_str());
-      std::fflush(stderr);
-    };
-  }
+  const std::vector<std::string> files =
+      a.configs.empty() ? experimentConfigFiles(a.which, a.config_dir) : a.configs;
+  const ProgressFn progress = stderrProgress(a.quiet);
   RunOptions run;
   run.quick = a.quick;
   if (a.seed >= 0) run.seed = static_cast<std::uint64_t>(a.seed);
@@ -73,7 +56,7 @@ void runCommand(const RunArgs& a) {
   const std::string h5_path = a.out_dir + "/experiments.h5";
   writeExperimentsH5(results, summary, h5_path);
   const auto page = writeReport(results, summary, a.out_dir);
-  if (show) std::fprintf(stderr, "\r\033[K");
+  clearProgress(progress);
   if (a.json) {
     std::printf("%s\n", summary.dump(2).c_str());
     return;

@@ -25,6 +25,9 @@ void addExperimentCalibrationCommand(CLI::App& experiment);
 /// `experiment run I|II|III|all`: smoothing Experiments I-III end to end (command_experiment_run.cpp).
 void addExperimentRunCommand(CLI::App& experiment);
 
+/// `experiment fit I|II|III|all`: fit of the BC group to the paper (command_experiment_fit.cpp).
+void addExperimentFitCommand(CLI::App& experiment);
+
 /// `check --baseline B --run S`: regression check of two summary.json (command_check.cpp).
 void addCheckCommand(CLI::App& app);
 

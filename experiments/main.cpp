@@ -38,6 +38,7 @@ int main(int argc, char** argv) {
   experiment->require_subcommand(1);
   smoothsim::cli::addExperimentCalibrationCommand(*experiment);
   smoothsim::cli::addExperimentRunCommand(*experiment);
+  smoothsim::cli::addExperimentFitCommand(*experiment);
 
   try {
     app.parse(argc, argv);

@@ -250,42 +250,29 @@ ExperimentConfig effectiveConfig(const ExperimentConfig& config, const RunOption
   return c;
 }
 
-ExperimentResult runExperiment(const ExperimentConfig& input, const RunOptions& run,
-                               const ProgressFn& progress) {
-  const auto t0 = Clock::now();
-  auto say = [&](const std::string& s) {
-    if (progress) progress(s);
-  };
-  ExperimentResult out;
-  out.config = effectiveConfig(input, run);
-  const ExperimentConfig& c = out.config;
-  out.scenario_seed = c.scenario_seed;
+namespace {
 
-  // Calibration scenario: the true robot and one protocol case of tracker measurements.
-  say(fmt::format("Experiment {}: calibration scenario {} ({} poses)", c.id, c.scenario,
-                  c.calibration_poses));
+calibration::PaperScenario buildScenario(const ExperimentConfig& c) {
   calibration::ScenarioOptions so;
   so.name = c.scenario;
   so.seed = c.scenario_seed;
   so.num_poses = c.calibration_poses;
-  const calibration::PaperScenario scenario = calibration::makeScenario(so);
-  const auto n_train = static_cast<std::ptrdiff_t>(std::lround(c.train_fraction * c.calibration_poses));
+  return calibration::makeScenario(so);
+}
+
+calibration::CalibrationProblem buildProblem(const ExperimentConfig& c,
+                                             const calibration::PaperScenario& scenario) {
+  const auto n_train =
+      static_cast<std::ptrdiff_t>(std::lround(c.train_fraction * c.calibration_poses));
   const calibration::MeasurementSet train(scenario.measurements.begin(),
                                           scenario.measurements.begin() + n_train);
   const calibration::MeasurementSet test(scenario.measurements.begin() + n_train,
                                          scenario.measurements.end());
-  const calibration::CalibrationProblem problem(scenario.trackerNominal(), train, test);
-  out.calibration_bc_rmse_m = problem.testRmse(Eigen::VectorXd::Zero(problem.numParameters()));
+  return calibration::CalibrationProblem(scenario.trackerNominal(), train, test);
+}
 
-  // Robot and tool: the controller (nominal), the true robot; both carry the smoothing tool.
-  const toolpath::Placement placement;
-  const kinematics::RobotModel controller =
-      toolpath::mountTool(scenario.nominal, scenario.flange_T_smr, placement.flange_T_tool);
-  kinematics::PerturbedRobot truth = scenario.truth;
-  truth.geometric =
-      toolpath::mountTool(scenario.truth.geometric, scenario.flange_T_smr, placement.flange_T_tool);
-
-  // The path over the asphere (raster values from [process]).
+/// The raster path over the asphere from the [process] values.
+toolpath::Path buildPath(const ExperimentConfig& c) {
   const removal::Process& proc = c.removal.options.process;
   toolpath::RasterOptions ro;
   ro.pitch_m = proc.pitch_m;
@@ -294,9 +281,11 @@ ExperimentResult runExperiment(const ExperimentConfig& input, const RunOptions& 
   ro.overrun_m = proc.overrun_m;
   ro.passes = proc.passes;
   ro.pass_rotation_rad = c.removal.rotate_passes ? std::numbers::pi / 2 : 0.0;
-  const toolpath::Path path = toolpath::rasterPath(c.asphere, ro);
+  return toolpath::rasterPath(c.asphere, ro);
+}
 
-  // Metrology settings (the paper's: piston/tilt removed, 1–10 mm brick-wall, aperture fraction).
+/// The paper's metrology: piston/tilt removed, 1–10 mm brick-wall band-pass, aperture fraction.
+metrology::EvaluateOptions buildEvaluation(const ExperimentConfig& c) {
   metrology::EvaluateOptions eo;
   eo.remove_terms = {1, 2, 3};
   metrology::BandpassOptions bp;
@@ -306,67 +295,127 @@ ExperimentResult runExperiment(const ExperimentConfig& input, const RunOptions& 
   eo.aperture = metrology::ApertureSpec::fraction(c.aperture_fraction);
   eo.compute_pvr = false;
   eo.psd_source = metrology::PsdSource::kEvaluated;
+  return eo;
+}
+
+std::string groupTag(const ExperimentSetup& s, std::size_t index) {
+  return fmt::format("Experiment {} group {} ({}/{})", s.config.id, s.config.groups[index].name,
+                     index + 1, s.config.groups.size());
+}
+
+}  // namespace
+
+ExperimentSetup prepareExperiment(const ExperimentConfig& input, const RunOptions& run,
+                                  const ProgressFn& progress) {
+  ExperimentConfig c = effectiveConfig(input, run);
+  if (progress) {
+    progress(fmt::format("Experiment {}: calibration scenario {} ({} poses)", c.id, c.scenario,
+                         c.calibration_poses));
+  }
+  // The true robot and one protocol case of tracker measurements.
+  calibration::PaperScenario scenario = buildScenario(c);
+  calibration::CalibrationProblem problem = buildProblem(c, scenario);
+  const double bc_rmse = problem.testRmse(Eigen::VectorXd::Zero(problem.numParameters()));
+  const toolpath::Placement placement;
+  // Robot and tool: the controller (nominal) and the true robot both carry the smoothing tool.
+  kinematics::RobotModel controller =
+      toolpath::mountTool(scenario.nominal, scenario.flange_T_smr, placement.flange_T_tool);
+  kinematics::PerturbedRobot truth = scenario.truth;
+  truth.geometric =
+      toolpath::mountTool(scenario.truth.geometric, scenario.flange_T_smr, placement.flange_T_tool);
+  toolpath::Path path = buildPath(c);
+  metrology::EvaluateOptions evaluation = buildEvaluation(c);
+  return ExperimentSetup{std::move(c),          std::move(scenario), std::move(problem), bc_rmse,
+                         placement,             std::move(controller), std::move(truth),
+                         std::move(path),       std::move(evaluation)};
+}
+
+GroupResult executeGroup(const ExperimentSetup& s, std::size_t index, const ProgressFn& progress) {
+  const ExperimentConfig& c = s.config;
+  GroupResult g;
+  g.config = c.groups.at(index);
+  const std::string tag = groupTag(s, index);
+  auto say = [&](const std::string& text) {
+    if (progress) progress(tag + ": " + text);
+  };
+  // Identified model of the group's method, expressed in the world frame.
+  std::optional<kinematics::RobotModel> identified;
+  if (g.config.method == "none") {
+    g.calibration_test_rmse_m = s.calibration_bc_rmse_m;
+  } else {
+    say("identifying with " + g.config.method);
+    calibration::IdentifierOptions io = calibration::defaultOptions(g.config.method);
+    std::visit([&](auto& o) { o.common.seed = c.scenario_seed + index; }, io);
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(s.problem.numParameters());
+    const calibration::Summary summary = calibration::solve(io, s.problem, &x);
+    g.calibration_test_rmse_m = summary.final_test_rmse_m;
+    g.calibration_summary = summary.BriefReport();
+    kinematics::RobotModel m = s.problem.identifiedModel(x);
+    m.world_T_base = s.scenario.world_T_tracker * m.world_T_base;  // tracker frame → world
+    identified = toolpath::mountTool(m, s.scenario.flange_T_smr, s.placement.flange_T_tool);
+  }
+  say(fmt::format("executing {} dwell points{}", s.path.points.size(),
+                  identified ? " (compensated)" : " (before compensation)"));
+  const toolpath::Execution exec =
+      identified ? toolpath::executeCompensatedPath(s.path, s.placement, s.controller,
+                                                    *identified, s.truth)
+                 : toolpath::executePath(s.path, s.placement, s.controller, s.truth);
+  g.path = s.path;
+  g.execution = exec.summary;
+  g.path_errors = toolpath::pathErrorStatistics(s.path, exec);
+  g.errors.resize(exec.points.size());
+  for (std::size_t i = 0; i < exec.points.size(); ++i) {
+    if (exec.points[i].ok()) g.errors[i] = exec.points[i].error;
+  }
+  return g;
+}
+
+void smoothGroup(const ExperimentSetup& s, const removal::SimulationOptions& options,
+                 GroupResult* g, const ProgressFn& progress) {
+  const ExperimentConfig& c = s.config;
+  const std::string tag = fmt::format("Experiment {} group {}", c.id, g->config.name);
+  removal::InitialSurfaceSpec spec = c.removal.surface;
+  spec.background.seed = g->config.surface_seed;
+  g->initial = removal::makeInitialSurface(spec);
+  const int passes = options.process.passes;
+  const removal::SimulationResult r = removal::simulate(
+      options, g->initial, s.path, g->errors,
+      [&](const removal::PassRecord& rec, const metrology::Surface&) {
+        if (progress) {
+          progress(tag + fmt::format(": removal pass {}/{} (rms {:.1f} nm)", rec.pass + 1, passes,
+                                     rec.surface_rms_m * 1e9));
+        }
+        return true;
+      });
+  g->final_surface = r.final_surface;
+  g->removal = r.summary;
+  g->pressure = r.pressure;
+
+  if (progress) progress(tag + ": metrology");
   const double angle = c.cross_section_angle_deg * std::numbers::pi / 180.0;
   auto cross = [&](const metrology::Evaluation& e) {
-    const auto [a, b] = metrology::lineThrough(e.aperture.centre_m, angle, e.aperture.outer_diameter_m);
+    const auto [a, b] =
+        metrology::lineThrough(e.aperture.centre_m, angle, e.aperture.outer_diameter_m);
     return metrology::profile(e.evaluated, e.aperture.mask, a, b);
   };
+  g->initial_eval = metrology::evaluate(g->initial, s.evaluation);
+  g->final_eval = metrology::evaluate(g->final_surface, s.evaluation);
+  g->initial_cross = cross(g->initial_eval);
+  g->final_cross = cross(g->final_eval);
+}
 
-  for (std::size_t gi = 0; gi < c.groups.size(); ++gi) {
+ExperimentResult runExperiment(const ExperimentConfig& input, const RunOptions& run,
+                               const ProgressFn& progress) {
+  const auto t0 = Clock::now();
+  const ExperimentSetup setup = prepareExperiment(input, run, progress);
+  ExperimentResult out;
+  out.config = setup.config;
+  out.scenario_seed = setup.config.scenario_seed;
+  out.calibration_bc_rmse_m = setup.calibration_bc_rmse_m;
+  for (std::size_t gi = 0; gi < setup.config.groups.size(); ++gi) {
     const auto tg = Clock::now();
-    GroupResult g;
-    g.config = c.groups[gi];
-    const std::string tag = fmt::format("Experiment {} group {} ({}/{})", c.id, g.config.name,
-                                        gi + 1, c.groups.size());
-    // Identified model of the group's method, expressed in the world frame.
-    std::optional<kinematics::RobotModel> identified;
-    if (g.config.method == "none") {
-      g.calibration_test_rmse_m = out.calibration_bc_rmse_m;
-    } else {
-      say(tag + ": identifying with " + g.config.method);
-      calibration::IdentifierOptions io = calibration::defaultOptions(g.config.method);
-      std::visit([&](auto& o) { o.common.seed = c.scenario_seed + gi; }, io);
-      Eigen::VectorXd x = Eigen::VectorXd::Zero(problem.numParameters());
-      const calibration::Summary s = calibration::solve(io, problem, &x);
-      g.calibration_test_rmse_m = s.final_test_rmse_m;
-      g.calibration_summary = s.BriefReport();
-      kinematics::RobotModel m = problem.identifiedModel(x);
-      m.world_T_base = scenario.world_T_tracker * m.world_T_base;  // tracker frame → world
-      identified = toolpath::mountTool(m, scenario.flange_T_smr, placement.flange_T_tool);
-    }
-    say(tag + fmt::format(": executing {} dwell points{}", path.points.size(),
-                          identified ? " (compensated)" : " (before compensation)"));
-    const toolpath::Execution exec =
-        identified ? toolpath::executeCompensatedPath(path, placement, controller, *identified, truth)
-                   : toolpath::executePath(path, placement, controller, truth);
-    g.execution = exec.summary;
-    g.path_errors = toolpath::pathErrorStatistics(path, exec);
-    g.errors.resize(exec.points.size());
-    for (std::size_t i = 0; i < exec.points.size(); ++i) {
-      if (exec.points[i].ok()) g.errors[i] = exec.points[i].error;
-    }
-
-    // Removal on this group's own part.
-    removal::InitialSurfaceSpec spec = c.removal.surface;
-    spec.background.seed = g.config.surface_seed;
-    g.initial = removal::makeInitialSurface(spec);
-    const int passes = proc.passes;
-    const removal::SimulationResult r = removal::simulate(
-        c.removal.options, g.initial, path, g.errors,
-        [&](const removal::PassRecord& rec, const metrology::Surface&) {
-          say(tag + fmt::format(": removal pass {}/{} (rms {:.1f} nm)", rec.pass + 1, passes,
-                                rec.surface_rms_m * 1e9));
-          return true;
-        });
-    g.final_surface = r.final_surface;
-    g.removal = r.summary;
-    g.pressure = r.pressure;
-
-    say(tag + ": metrology");
-    g.initial_eval = metrology::evaluate(g.initial, eo);
-    g.final_eval = metrology::evaluate(g.final_surface, eo);
-    g.initial_cross = cross(g.initial_eval);
-    g.final_cross = cross(g.final_eval);
+    GroupResult g = executeGroup(setup, gi, progress);
+    smoothGroup(setup, setup.config.removal.options, &g, progress);
     g.time_s = secondsSince(tg);
     out.groups.push_back(std::move(g));
   }

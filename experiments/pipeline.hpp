@@ -16,7 +16,10 @@
 #include <string>
 #include <vector>
 
+#include "calibration/problem.hpp"
+#include "calibration/scenario.hpp"
 #include "experiments/simulate_config.hpp"
+#include "kinematics/perturbed_robot.hpp"
 #include "metrology/evaluate.hpp"
 #include "metrology/profile.hpp"
 #include "metrology/psd.hpp"
@@ -24,6 +27,7 @@
 #include "toolpath/asphere.hpp"
 #include "toolpath/execution.hpp"
 #include "toolpath/path.hpp"
+#include "toolpath/placement.hpp"
 
 namespace smoothsim::cli {
 
@@ -104,6 +108,36 @@ using ProgressFn = std::function<void(const std::string&)>;
 
 /// The config with --quick / --seed applied (what runExperiment uses).
 ExperimentConfig effectiveConfig(const ExperimentConfig& config, const RunOptions& options);
+
+/// What every group of one experiment shares: the calibration scenario and its problem, the
+/// controller (nominal) and true robot carrying the tool, the raster path and the metrology
+/// settings. Built once per experiment (runExperiment, the fit).
+struct ExperimentSetup {
+  ExperimentConfig config;  ///< effective (after --quick / --seed)
+  calibration::PaperScenario scenario;
+  calibration::CalibrationProblem problem;
+  double calibration_bc_rmse_m = 0.0;  ///< nominal model on the test poses
+  toolpath::Placement placement;
+  kinematics::RobotModel controller;   ///< nominal robot + tool (what the controller believes)
+  kinematics::PerturbedRobot truth;    ///< true robot + tool
+  toolpath::Path path;
+  metrology::EvaluateOptions evaluation;
+};
+
+ExperimentSetup prepareExperiment(const ExperimentConfig& config, const RunOptions& options,
+                                  const ProgressFn& progress = {});
+
+/// Group `index` of the setup up to the robot: the identified model of its method (BC: none)
+/// and the execution of the path through the true robot (compensated with that model or not).
+/// Fills config, calibration_*, path, execution, path_errors, errors.
+GroupResult executeGroup(const ExperimentSetup& setup, std::size_t index,
+                         const ProgressFn& progress = {});
+
+/// The smoothing of an executed group: its own initial surface, removal with `options` along
+/// the path and its errors, metrology of the initial and final surface (+ cross-sections).
+/// Fills initial, final_surface, *_eval, *_cross, removal, pressure.
+void smoothGroup(const ExperimentSetup& setup, const removal::SimulationOptions& options,
+                 GroupResult* group, const ProgressFn& progress = {});
 
 /// Runs every group of `config` (after effectiveConfig).
 ExperimentResult runExperiment(const ExperimentConfig& config, const RunOptions& options,

@@ -431,7 +431,13 @@ fs::path writeReport(const std::vector<ExperimentResult>& results, const json& s
     }
   }
   h << "</table><p>One protocol case per experiment (150 poses, 80/20) of the paper_tx200 "
-       "scenario; the paper's values are means over 10 cases.</p>\n</body></html>\n";
+       "scenario; the paper's values are means over 10 cases.</p>\n";
+  // Render check (used by the headless-browser test): after load, the body carries
+  // data-render="images=<decoded>/<all> tables=<n>". No network, no effect on the page.
+  h << "<script>window.addEventListener('load',function(){var i=document.images,d=0;"
+       "for(var k=0;k<i.length;++k){if(i[k].complete&&i[k].naturalWidth>0)++d;}"
+       "document.body.setAttribute('data-render','images='+d+'/'+i.length+' tables='+"
+       "document.getElementsByTagName('table').length);});</script>\n</body></html>\n";
 
   const fs::path page = report / "index.html";
   std::ofstream out(page);

@@ -82,8 +82,8 @@ TEST_CASE("experiment run all --quick: structure and physics sanity, baseline ch
         REQUIRE(gr[m].is_number());
         CHECK(gr[m].get<double>() > 0.0);
       }
-      // (The smoothing check "final rms < initial rms" is its own test case below; it is not yet
-      // met at --quick fidelity and is kept out of ctest until issue 8 is finished.)
+      // Physics sanity: smoothing lowers the band-passed rms in every group, even at --quick.
+      CHECK(gr["final_rms_nm"].get<double>() < gr["initial_rms_nm"].get<double>());
       CHECK(gr["ik_failures"].get<int>() == 0);
       // Compensation: the identified model brings the normal path error below BC's.
       if (g > 0) {
@@ -99,18 +99,20 @@ TEST_CASE("experiment run all --quick: structure and physics sanity, baseline ch
   CHECK(s["experiments"][0]["groups"][3]["reduction_vs_bc"]["paper_final_pv"].get<double>() ==
         Approx((275.778 - 232.472) / 275.778));
 
-  // Regression: bit-reproducible for the seeds, so the committed quick baseline matches tightly.
-  // (Created by `smoothsim experiment run all --quick`; until it is committed this part warns.)
+  // Regression: the committed quick baseline (`smoothsim experiment run all --quick`, regenerate
+  // it when the configs or the model change on purpose). The run is bit-reproducible for its
+  // seeds on one machine; 0.5 % leaves room for another CPU's FFTW codelets and the stochastic
+  // identifiers' decisions there, and still catches any change of the model.
   if (!fs::exists(kBaseline)) {
     WARN("no " << kBaseline << " yet: baseline check skipped");
     fs::remove_all(out);
     return;
   }
-  const auto deviations = smoothsim::cli::compareSummaries(readJson(kBaseline), s, 1e-6, 1e-9);
+  const auto deviations = smoothsim::cli::compareSummaries(readJson(kBaseline), s, 5e-3, 1e-9);
   for (const auto& d : deviations) WARN(d.where << ": " << d.baseline << " -> " << d.run);
   CHECK(deviations.empty());
   CHECK_NOTHROW(runCli({"check", "--baseline", kBaseline, "--run", summary_path.string(),
-                           "--rtol", "1e-6"}));
+                           "--rtol", "5e-3"}));
   fs::remove_all(out);
 }
 
@@ -167,25 +169,4 @@ TEST_CASE("experiment configs load; bad keys name the key and line") {
     CHECK_THAT(e.what(), Catch::Contains("metrology.aperture_fractio") && Catch::Contains("line"));
   }
   fs::remove_all(dir);
-}
-
-// Known to fail at --quick fidelity (Experiment II BC: band-passed rms 66.8 -> 68.1 nm). Likely
-// cause, not yet verified: the 8 mm
-// raster pitch lies inside the 1-10 mm band and the few quick passes add more path ripple than they
-// smooth. Hidden from ctest ([.]) until the experiment configs are fitted (issue 8); run it with
-// `experiments_test "[smoothing]"`.
-TEST_CASE("experiment run all --quick: band-passed rms falls in every group",
-          "[.][smoothing]") {
-  const fs::path out = fs::temp_directory_path() / "smoothsim_experiments_smoothing_test";
-  fs::remove_all(out);
-  runCli({"experiment", "run", "all", "--quick", "--quiet", "--configs", kConfigs, "--out",
-          out.string()});
-  const nlohmann::json s = readJson(out / "summary.json");
-  for (const auto& ex : s["experiments"]) {
-    for (const auto& gr : ex["groups"]) {
-      INFO("Experiment " << ex["id"] << " group " << gr["name"]);
-      CHECK(gr["final_rms_nm"].get<double>() < gr["initial_rms_nm"].get<double>());
-    }
-  }
-  fs::remove_all(out);
 }
