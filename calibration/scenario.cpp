@@ -113,6 +113,9 @@ bool ScenarioOptions::IsValid(std::string* error) const {
   if (!flange_p_smr_m.allFinite()) {
     return fail("ScenarioOptions.flange_p_smr_m must be finite");
   }
+  for (const Eigen::Vector3d& p : extra_flange_p_smr_m) {
+    if (!p.allFinite()) return fail("ScenarioOptions.extra_flange_p_smr_m entries must be finite");
+  }
   return true;
 }
 
@@ -122,6 +125,13 @@ km::RobotModel PaperScenario::trackerNominal() const {
   km::RobotModel m = nominal;
   m.world_T_base = world_T_tracker.inverse() * nominal.world_T_base;
   return m;
+}
+
+TrackerModel PaperScenario::trackerStart() const {
+  TrackerModel start;
+  start.nominal = start.identified = trackerNominal();
+  start.flange_p_smr_m = flange_p_smr_m;
+  return start;
 }
 
 std::vector<km::JointVector> sampleWorkspacePoses(const km::RobotModel& nominal,
@@ -226,6 +236,8 @@ PaperScenario makeScenario(const ScenarioOptions& options) {
   }
 
   const km::Pose tracker_T_world = s.world_T_tracker.inverse();
+  s.flange_p_smr_m = {s.flange_T_smr.translation()};
+  for (const Eigen::Vector3d& p : options.extra_flange_p_smr_m) s.flange_p_smr_m.push_back(p);
   s.measurements.resize(poses.size());
   for (std::size_t i = 0; i < poses.size(); ++i) {
     Measurement& m = s.measurements[i];
@@ -233,6 +245,24 @@ PaperScenario makeScenario(const ScenarioOptions& options) {
     m.tracker_p_smr_m = tracker_T_world * km::toolPose(s.truth, poses[i]).translation();
     if (s.tracker_noise_m > 0.0) {
       for (int k = 0; k < 3; ++k) m.tracker_p_smr_m[k] += s.tracker_noise_m * noise_rng.normal();
+    }
+  }
+  // Further reflectors: the same poses, their own noise stream (the draws above are unchanged).
+  Rng extra_noise_rng(options.seed * 0x9E3779B97F4A7C15ULL + 4);
+  for (std::size_t r = 1; r < s.flange_p_smr_m.size(); ++r) {
+    MeasurementSet& set = s.extra_measurements.emplace_back(poses.size());
+    for (std::size_t i = 0; i < poses.size(); ++i) {
+      const km::Pose world_T_flange =
+          km::toolPose(s.truth, poses[i]) * s.flange_T_smr.inverse();
+      Measurement& m = set[i];
+      m.q_rad = poses[i];
+      m.reflector = static_cast<int>(r);
+      m.tracker_p_smr_m = tracker_T_world * (world_T_flange * s.flange_p_smr_m[r]);
+      if (s.tracker_noise_m > 0.0) {
+        for (int k = 0; k < 3; ++k) {
+          m.tracker_p_smr_m[k] += s.tracker_noise_m * extra_noise_rng.normal();
+        }
+      }
     }
   }
   return s;

@@ -29,6 +29,7 @@
 // redrawn.
 
 #include "calibration/measurement.hpp"
+#include "calibration/tracker_model.hpp"
 #include "kinematics/parameters.hpp"
 #include "kinematics/perturbed_robot.hpp"
 
@@ -59,6 +60,12 @@ struct ScenarioOptions {
   /// the path is run. Only the sampled poses depend on it (the TCP in the box is the SMR); the
   /// error, gear and noise draws do not.
   Eigen::Vector3d flange_p_smr_m{0.0, 0.0, 0.150};
+  /// Further reflectors in the flange frame [m], each finite, measured at every pose as well
+  /// (real tracker set-ups carry 2–3 nests on the tool; a second point elsewhere on the tool makes
+  /// the flange orientation, the tool tilt, observable from positions). Default none. Their data
+  /// go to PaperScenario::extra_measurements from a noise stream of their own: `measurements`,
+  /// the poses and every other draw stay as without them.
+  std::vector<Eigen::Vector3d> extra_flange_p_smr_m;
   bool IsValid(std::string* error) const;
 };
 
@@ -74,10 +81,18 @@ struct PaperScenario {
   double tracker_noise_m = 0.0;        ///< σ of the isotropic Gaussian noise per axis [m]
   WorkspaceBox workspace;
   MeasurementSet measurements;         ///< num_poses measurements, tracker frame
+  /// Every reflector centre in the flange frame [m]: flange_T_smr's first, then the extra ones.
+  std::vector<Eigen::Vector3d> flange_p_smr_m;
+  /// extra_measurements[k][i]: reflector k + 1 (Measurement::reflector = k + 1) at pose i of
+  /// `measurements`, tracker frame, same noise level. Empty without extra reflectors.
+  std::vector<MeasurementSet> extra_measurements;
 
   /// The nominal model expressed in the tracker frame (world_T_base := tracker_T_world ·
   /// world_T_base, tool = SMR): the model a calibration against `measurements` starts from.
   [[nodiscard]] kinematics::RobotModel trackerNominal() const;
+  /// The start of a calibration with every reflector (IdentificationProblem): trackerNominal()
+  /// as nominal and identified model, flange_p_smr_m as the (known) reflector centres.
+  [[nodiscard]] TrackerModel trackerStart() const;
   /// Paper's sign (eq. 13): x_true = G − G_true = −true_delta.
   [[nodiscard]] kinematics::ParamVector paperTrueErrors() const { return -true_delta; }
 };

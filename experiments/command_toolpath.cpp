@@ -4,7 +4,8 @@
 // Pipeline: calibration scenario "paper_tx200" (the true robot, tracker data) with the SMR at the
 // smoothing tool's contact point (paper §2: the SMR replaces the tool; --smr_offset_mm moves it) →
 // for each compensated group, identify the robot from a seeded 120-pose training draw with the
-// group's method (evaluated on the remaining poses: the workspace RMSE) → raster path over the
+// group's method (--extra_smr_mm: further nests measured at the same poses; evaluated on the
+// remaining poses at the first SMR: the workspace RMSE) → raster path over the
 // experiment's asphere → execution (toolpath/execution.hpp) → statistics, HDF5, figures, JSON.
 // Thin by design: every number comes from the core modules; this file only wires and writes.
 
@@ -74,6 +75,7 @@ struct Args {
   std::string part_position_mm;  // empty: toolpath::Placement's default
   double tool_length_mm = 250.0;
   double smr_offset_mm = 0.0;  // 0: at the tool contact point (tool_length_mm)
+  std::string extra_smr_mm;    // further nests on the flange axis, "z1,z2" [mm]; empty: none
   bool tool_x_along_feed = false;
   std::uint64_t seed = calib::ScenarioOptions{}.seed;
   int train_samples = 120;
@@ -95,7 +97,7 @@ struct GroupRun {
 
 struct Calibration {
   calib::PaperScenario scenario;
-  std::optional<calib::CalibrationProblem> problem;  // built on first use
+  std::optional<calib::IdentificationProblem> problem;  // built on first use
   std::vector<int> train, test;
 };
 
@@ -117,12 +119,21 @@ void drawSplit(Calibration& c, int train_samples, std::uint64_t seed) {
   c.test.assign(order.begin() + train_samples, order.end());
 }
 
-const calib::CalibrationProblem& problemOf(Calibration& c) {
+// Training rows: every reflector at the training poses; test rows (the workspace RMSE): the SMR
+// at the tool point only, so the RMSE compares across reflector set-ups.
+const calib::IdentificationProblem& problemOf(Calibration& c) {
   if (!c.problem) {
     calib::MeasurementSet train, test;
-    for (int i : c.train) train.push_back(c.scenario.measurements[static_cast<std::size_t>(i)]);
+    for (int i : c.train) {
+      const auto k = static_cast<std::size_t>(i);
+      train.push_back(c.scenario.measurements[k]);
+      for (const calib::MeasurementSet& extra : c.scenario.extra_measurements) {
+        train.push_back(extra[k]);
+      }
+    }
     for (int i : c.test) test.push_back(c.scenario.measurements[static_cast<std::size_t>(i)]);
-    c.problem.emplace(c.scenario.trackerNominal(), std::move(train), std::move(test));
+    c.problem.emplace(c.scenario.trackerStart(), std::move(train), std::move(test),
+                      calib::ParameterMask::Paper());
   }
   return *c.problem;
 }
@@ -130,14 +141,16 @@ const calib::CalibrationProblem& problemOf(Calibration& c) {
 // The identified model in the world (= base) frame with the SMR tool, and its workspace RMSE.
 kin::RobotModel identify(Calibration& c, const std::string& method, std::uint64_t seed,
                          GroupRun* run) {
-  const calib::CalibrationProblem& problem = problemOf(c);
+  const calib::IdentificationProblem& problem = problemOf(c);
   calib::IdentifierOptions options = calib::defaultOptions(method);
   std::visit([&](auto& o) { o.common.seed = seed; }, options);
   Eigen::VectorXd x = Eigen::VectorXd::Zero(problem.numParameters());
   const calib::Summary summary = calib::solve(options, problem, &x);
   run->workspace_rmse_m = problem.testRmse(x);
   run->identify_time_s = summary.time_s;
-  return problem.applyJointErrors(c.scenario.nominal, x);
+  kin::RobotModel model = problem.model(x).identified;
+  model.world_T_base = c.scenario.world_T_tracker * model.world_T_base;  // tracker → world
+  return model;
 }
 
 // --- HDF5 --------------------------------------------------------------------------------------
@@ -586,6 +599,16 @@ void run(const Args& a) {
   calib::ScenarioOptions scenario_options;
   scenario_options.seed = a.seed;
   scenario_options.flange_p_smr_m = Eigen::Vector3d(0.0, 0.0, smr_offset_mm * 1e-3);
+  std::vector<double> extra_smr_mm;
+  if (!a.extra_smr_mm.empty()) extra_smr_mm = parseDoubleList(a.extra_smr_mm, "--extra_smr_mm");
+  for (double z_mm : extra_smr_mm) {
+    if (!(z_mm > 0.0) || std::abs(z_mm - smr_offset_mm) < 1.0) {
+      throw std::invalid_argument(fmt::format(
+          "--extra_smr_mm {}: expected > 0 and at least 1 mm from the first SMR at {} mm", z_mm,
+          smr_offset_mm));
+    }
+    scenario_options.extra_flange_p_smr_m.emplace_back(0.0, 0.0, z_mm * 1e-3);
+  }
   Calibration cal{calib::makeScenario(scenario_options), std::nullopt, {}, {}};
   drawSplit(cal, a.train_samples, a.calibration_seed);
   const kin::Pose& smr = cal.scenario.flange_T_smr;
@@ -638,6 +661,7 @@ void run(const Args& a) {
                      {"tool_x_along_feed", placement.tool_x_along_feed}}},
       {"calibration", {{"scenario", cal.scenario.name}, {"scenario_seed", a.seed},
                        {"smr_offset_mm", smr_offset_mm},
+                       {"extra_smr_offsets_mm", extra_smr_mm},
                        {"train_samples", a.train_samples},
                        {"calibration_seed", a.calibration_seed},
                        {"workspace_poses", static_cast<int>(cal.test.size())}}},
@@ -761,6 +785,11 @@ void addToolpathCommand(CLI::App& parent) {
                   "short of the default tool (position-only data then leaves the orientation "
                   "error that the extra lever arm turns into path error)")
       ->capture_default_str();
+  cmd->add_option("--extra_smr_mm", args->extra_smr_mm,
+                  "Further SMR nests on the flange axis measured at every calibration pose, "
+                  "comma list [mm], e.g. 150 (a second nest 100 mm up the default tool): the "
+                  "identification then sees the flange orientation and the tool tilt is "
+                  "compensated too; default none (the paper's single reflector)");
   cmd->add_flag("--tool_x_along_feed", args->tool_x_along_feed,
                 "Turn the tool x axis with the feed on backward lines (J6 turns 180 deg at every "
                 "line end); default: tool x along the pass's line direction on every line");

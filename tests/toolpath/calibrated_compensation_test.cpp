@@ -13,7 +13,6 @@
 #include "calibration/problem.hpp"
 #include "calibration/random.hpp"
 #include "calibration/scenario.hpp"
-#include "calibration/tracker_model.hpp"
 #include "kinematics/forward_kinematics.hpp"
 #include "toolpath/execution.hpp"
 #include "toolpath/raster.hpp"
@@ -187,28 +186,19 @@ TEST_CASE("one SMR leaves the tool tilt unobserved, a second SMR on the tool obs
       runPart(path, scenario, problem.applyJointErrors(scenario.nominal, cilm.x), kTool);
   const PartErrors truth = runPart(path, scenario, scenario.truth.geometric, kTool);
 
-  // A second nest on the tool, 100 mm up its axis, measured by the tracker at the same 120
-  // training poses (true robot, same noise level): the calibration module's multi-reflector
-  // problem (reflector centres known, ParameterMask::Paper()), identified with CILM.
-  const std::vector<Eigen::Vector3d> reflectors = {{0.0, 0.0, kTool}, {0.0, 0.0, kTool - 0.1}};
-  const kin::Pose tracker_T_world = scenario.world_T_tracker.inverse();
-  calib::Rng rng(5);
-  calib::MeasurementSet train(problem.train()), test(problem.test());
-  for (int i = 0; i < 120; ++i) {
-    const kin::JointVector& q = scenario.measurements[static_cast<std::size_t>(i)].q_rad;
-    const kin::Pose world_T_flange = kin::toolPose(scenario.truth, q) * scenario.flange_T_smr.inverse();
-    calib::Measurement m;
-    m.q_rad = q;
-    m.reflector = 1;
-    const Eigen::Vector3d noise(rng.normal(), rng.normal(), rng.normal());
-    m.tracker_p_smr_m = tracker_T_world * (world_T_flange * reflectors[1]) +
-                        scenario.tracker_noise_m * noise;
-    train.push_back(m);
-  }
-  calib::TrackerModel start;
-  start.nominal = start.identified = scenario.trackerNominal();
-  start.flange_p_smr_m = reflectors;
-  const calib::IdentificationProblem two_smr(start, train, test, calib::ParameterMask::Paper());
+  // A second nest on the tool, 100 mm up its axis, measured by the tracker at the same poses
+  // (scenario option): the calibration module's multi-reflector problem on the 120 training poses
+  // (reflector centres known, ParameterMask::Paper()), identified with CILM.
+  calib::ScenarioOptions options;
+  options.flange_p_smr_m = Eigen::Vector3d(0.0, 0.0, kTool);
+  options.extra_flange_p_smr_m = {Eigen::Vector3d(0.0, 0.0, kTool - 0.1)};
+  const calib::PaperScenario with_two = calib::makeScenario(options);
+  REQUIRE(with_two.measurements[7].tracker_p_smr_m == scenario.measurements[7].tracker_p_smr_m);
+  calib::MeasurementSet train(problem.train());
+  const calib::MeasurementSet& second = with_two.extra_measurements.at(0);
+  train.insert(train.end(), second.begin(), second.begin() + 120);
+  const calib::IdentificationProblem two_smr(with_two.trackerStart(), train, problem.test(),
+                                             calib::ParameterMask::Paper());
   Eigen::VectorXd x2 = Eigen::VectorXd::Zero(two_smr.numParameters());
   REQUIRE(calib::solve(calib::defaultOptions("CILM"), two_smr, &x2).converged());
   kin::RobotModel model_two = two_smr.model(x2).identified;
@@ -224,7 +214,7 @@ TEST_CASE("one SMR leaves the tool tilt unobserved, a second SMR on the tool obs
   // Measured (2026-12-14): tilt rms BC 0.94 mrad, CILM with one SMR 1.19 mrad (worse than BC:
   // true Δa5 = 0.19 mm and Δd5 = 0.37 mm become angles, ≈ 0.4 and 0.8 mrad over d6 + L = 444 mm),
   // CILM with two SMRs 0.19 mrad, true geometry 0.16 mrad (the non-geometric part: compliance,
-  // gears); free parameters 21 → 23; position gain 3.58× (one SMR) and 3.50× (two SMRs).
+  // gears); free parameters 21 → 23; position gain 3.58× (one SMR) and 3.53× (two SMRs).
   CHECK(free_two == free_one + 2);  // the two wrist pairs separate…
   for (const calib::ParameterReport& e : two_smr.identifiability().parameters) {
     if (e.index == kin::param::kA + 4 || e.index == kin::param::kD + 4) {
