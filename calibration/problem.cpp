@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -146,11 +147,12 @@ void IdentificationProblem::selectFree(const ParameterMask& mask, const ProblemT
   }
 
   // Full Jacobian at x = 0 and its column RMS norms.
+  std::vector<int> all(static_cast<std::size_t>(layout_size_));
+  for (int i = 0; i < layout_size_; ++i) all[static_cast<std::size_t>(i)] = i;
   Eigen::MatrixXd J(numResiduals(), layout_size_);
   Eigen::Matrix<double, 3, Eigen::Dynamic> Jb;
-  Eigen::Vector3d e_unused;
   for (std::size_t i = 0; i < train_.size(); ++i) {
-    pointResidual(start_, train_[i], &e_unused, &Jb);
+    pointResidual(start_, train_[i], nullptr, &all, &Jb);
     J.middleRows<3>(3 * static_cast<Eigen::Index>(i)) = Jb;
   }
   const double rows = static_cast<double>(J.rows());
@@ -333,25 +335,43 @@ TrackerModel IdentificationProblem::model(const Eigen::VectorXd& x) const {
 }
 
 void IdentificationProblem::pointResidual(const TrackerModel& model, const Measurement& m,
-                                          Eigen::Vector3d* e,
-                                          Eigen::Matrix<double, 3, Eigen::Dynamic>* J_full) const {
-  km::RobotModel robot = model.identified;
-  robot.flange_T_tool.translation() = model.flange_p_smr_m[static_cast<std::size_t>(m.reflector)];
-  const km::JointVector q = deflectedJoints(model, m.q_rad);
-  *e = km::toolPosition(robot, q) - m.tracker_p_smr_m;
-  if (J_full == nullptr) return;
+                                          Eigen::Vector3d* e, const std::vector<int>* columns,
+                                          Eigen::Matrix<double, 3, Eigen::Dynamic>* J) const {
+  // Reflector 0 is the model's own tool (model() keeps them equal); others need their centre.
+  std::optional<km::RobotModel> other;
+  if (m.reflector != 0) {
+    other = model.identified;
+    other->flange_T_tool.translation() = model.flange_p_smr_m[static_cast<std::size_t>(m.reflector)];
+  }
+  const km::RobotModel& robot = other ? *other : model.identified;
+  const km::JointVector q = joint_terms_ ? deflectedJoints(model, m.q_rad) : m.q_rad;
+  if (e != nullptr) *e = km::toolPosition(robot, q) - m.tracker_p_smr_m;
+  if (J == nullptr) return;
+  // ∂r/∂x = −∂p/∂δ (the model is G − x); only the requested layout columns.
   const km::PositionParamJacobian Jp = km::positionParameterJacobian(robot, q);
-  // ∂r/∂x = −∂p/∂δ (the model is G − x).
-  J_full->setZero(3, layout_size_);
-  J_full->leftCols<km::param::kToolTranslation>() = -Jp.leftCols<km::param::kToolTranslation>();
-  const int tool_col = m.reflector == 0 ? km::param::kToolTranslation : kReflectorStart + 3 * (m.reflector - 1);
-  J_full->middleCols<3>(tool_col) = -Jp.rightCols<3>();
-  // Joint terms: ∂p/∂c = ∂p/∂q · ∂Δq/∂c (joint Jacobian at the deflected joints).
+  Eigen::Matrix<double, 3, km::kNumJoints> Jq = Eigen::Matrix<double, 3, km::kNumJoints>::Zero();
+  Eigen::Matrix<double, km::kNumJoints, kNumComplianceTerms> B =
+      Eigen::Matrix<double, km::kNumJoints, kNumComplianceTerms>::Zero();
   if (joint_terms_) {
-    const km::JointJacobian Jq = km::jointJacobian(robot, q);
-    J_full->middleCols<kNumComplianceTerms>(compliance_start_) =
-        -Jq.topRows<3>() * complianceBasis(model.nominal, m.q_rad);
-    J_full->middleCols<kNumGainTerms>(gain_start_) = -Jq.topRows<3>() * m.q_rad.asDiagonal();
+    Jq = km::jointJacobian(robot, q).topRows<3>();
+    B = complianceBasis(model.nominal, m.q_rad);
+  }
+  J->resize(3, static_cast<Eigen::Index>(columns->size()));
+  for (std::size_t k = 0; k < columns->size(); ++k) {
+    const int i = (*columns)[k];
+    auto col = J->col(static_cast<Eigen::Index>(k));
+    if (i < km::param::kToolTranslation) {
+      col = -Jp.col(i);
+    } else if (i < compliance_start_) {  // reflector centre: moves only its own reflector
+      const int reflector = i < kReflectorStart ? 0 : 1 + (i - kReflectorStart) / 3;
+      const int axis = i < kReflectorStart ? i - km::param::kToolTranslation : (i - kReflectorStart) % 3;
+      if (reflector == m.reflector) col = -Jp.col(km::param::kToolTranslation + axis);
+      else col.setZero();
+    } else if (i < gain_start_) {  // ∂p/∂c = ∂p/∂q · ∂Δq/∂c (joint Jacobian at the deflected joints)
+      col = -Jq * B.col(i - compliance_start_);
+    } else {
+      col = -Jq.col(i - gain_start_) * m.q_rad[i - gain_start_];
+    }
   }
 }
 
@@ -360,7 +380,7 @@ void IdentificationProblem::residuals(const Eigen::VectorXd& x, Eigen::VectorXd*
   r->resize(numResiduals());
   Eigen::Vector3d e;
   for (std::size_t i = 0; i < train_.size(); ++i) {
-    pointResidual(mdl, train_[i], &e, nullptr);
+    pointResidual(mdl, train_[i], &e);
     r->segment<3>(3 * static_cast<Eigen::Index>(i)) = std::sqrt(weights_[i]) * e;
   }
 }
@@ -369,25 +389,19 @@ void IdentificationProblem::jacobian(const Eigen::VectorXd& x, Eigen::MatrixXd* 
   const TrackerModel mdl = model(x);
   J->resize(numResiduals(), numParameters());
   Eigen::Matrix<double, 3, Eigen::Dynamic> Jb;
-  Eigen::Vector3d e;
   for (std::size_t i = 0; i < train_.size(); ++i) {
-    pointResidual(mdl, train_[i], &e, &Jb);
-    const double sw = std::sqrt(weights_[i]);
-    for (int k = 0; k < numParameters(); ++k) {
-      J->block<3, 1>(3 * static_cast<Eigen::Index>(i), k) = sw * Jb.col(free_[static_cast<std::size_t>(k)]);
-    }
+    pointResidual(mdl, train_[i], nullptr, &free_, &Jb);
+    J->middleRows<3>(3 * static_cast<Eigen::Index>(i)) = std::sqrt(weights_[i]) * Jb;
   }
 }
 
 void IdentificationProblem::residualBlock(const Eigen::VectorXd& x, int i, Eigen::Vector3d* r,
                                           Eigen::Matrix<double, 3, Eigen::Dynamic>* J) const {
   const TrackerModel mdl = model(x);
-  Eigen::Matrix<double, 3, Eigen::Dynamic> Jb;
-  pointResidual(mdl, train_.at(static_cast<std::size_t>(i)), r, &Jb);
+  pointResidual(mdl, train_.at(static_cast<std::size_t>(i)), r, &free_, J);
   const double sw = std::sqrt(weights_[static_cast<std::size_t>(i)]);
   *r *= sw;
-  J->resize(3, numParameters());
-  for (int k = 0; k < numParameters(); ++k) J->col(k) = sw * Jb.col(free_[static_cast<std::size_t>(k)]);
+  *J *= sw;
 }
 
 std::vector<double> IdentificationProblem::errorsOn(const Eigen::VectorXd& x, const MeasurementSet& set) const {
@@ -395,7 +409,7 @@ std::vector<double> IdentificationProblem::errorsOn(const Eigen::VectorXd& x, co
   std::vector<double> out(set.size());
   Eigen::Vector3d e;
   for (std::size_t i = 0; i < set.size(); ++i) {
-    pointResidual(mdl, set[i], &e, nullptr);
+    pointResidual(mdl, set[i], &e);
     out[i] = e.norm();
   }
   return out;

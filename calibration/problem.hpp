@@ -164,9 +164,11 @@ class IdentificationProblem {
   [[nodiscard]] const IdentifiabilityReport& identifiability() const { return report_; }
 
  private:
-  // Unweighted residual and, if J_full != nullptr, its Jacobian over the whole layout.
+  // Unweighted residual (if e != nullptr) and, if J != nullptr, its Jacobian columns for the
+  // layout indices `columns` (3 × columns->size()).
   void pointResidual(const TrackerModel& model, const Measurement& m, Eigen::Vector3d* e,
-                     Eigen::Matrix<double, 3, Eigen::Dynamic>* J_full) const;
+                     const std::vector<int>* columns = nullptr,
+                     Eigen::Matrix<double, 3, Eigen::Dynamic>* J = nullptr) const;
   std::vector<double> errorsOn(const Eigen::VectorXd& x, const MeasurementSet& set) const;
   void selectFree(const ParameterMask& mask, const ProblemTerms& terms, const ProblemOptions& options);
 
