@@ -13,7 +13,7 @@ namespace smoothsim::calibration {
 struct Measurement {
   kinematics::JointVector q_rad = kinematics::JointVector::Zero();  ///< commanded joints [rad]
   Eigen::Vector3d tracker_p_smr_m = Eigen::Vector3d::Zero();         ///< measured SMR centre [m]
-  int reflector = 0;  ///< index of the SMR (into CalibrationProblem::reflectors); 0 with one SMR
+  int reflector = 0;  ///< index of the SMR (into TrackerModel::flange_p_smr_m); 0 with one SMR
 };
 
 using MeasurementSet = std::vector<Measurement>;

@@ -230,7 +230,9 @@ void addCalibrateCommand(CLI::App& app) {
                   "Data set CSV; repeat for several reflectors (reflector = order of --data unless the "
                   "file has an smr column)")
       ->required();
-  cmd->add_option("--method", args->method, "Identifier: cilm, ilm, lm, ipso, ga-msaa, ekf-qibas")
+  cmd->add_option("--method", args->method,
+                  "Identifier: cilm, ilm, lm, ipso, ga-msaa, ekf-qibas (every one runs on every data set "
+                  "and term set)")
       ->capture_default_str();
   cmd->add_option("--terms", args->terms,
                   "Model terms: frames (base + reflectors on the nominal DH), geometric (+ DH errors, "
@@ -244,7 +246,8 @@ void addCalibrateCommand(CLI::App& app) {
   cmd->add_option("--cv", args->cv, "K-fold cross-validation over poses (K >= 2): prints held-out RMSE");
   cmd->add_option("--seed", args->seed, "Seed of the fold shuffle and the stochastic identifiers")
       ->capture_default_str();
-  cmd->add_option("--max-iterations", args->max_iterations, "Identifier iterations (0 = method default)")
+  cmd->add_option("--max-iterations", args->max_iterations,
+                  "Identifier iterations (0 = method default; GA-MSAA keeps its GA share, EKF-QIBAS needs >= 2)")
       ->capture_default_str();
   cmd->callback([args] { run(*args); });
 }
