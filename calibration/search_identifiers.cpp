@@ -32,6 +32,19 @@ Eigen::VectorXd uniformPoint(Rng& rng, Eigen::Index n) {
   return u;
 }
 
+// What every search starts with: its Summary and bookkeeping, the seeded generator, the box.
+struct SearchState {
+  Summary summary;
+  SolveTracker tracker;
+  Rng rng;
+  const Box box;
+  const Eigen::Index n;
+  SearchState(const IdentificationProblem& p, const CommonOptions& common, const char* method)
+      : tracker(p, common, method, &summary), rng(common.seed), box(p), n(p.numParameters()) {}
+  SearchState(const SearchState&) = delete;  // the tracker points at summary
+  SearchState& operator=(const SearchState&) = delete;
+};
+
 // Improvement bookkeeping for the stall criterion.
 struct Stall {
   int since = 0;
@@ -66,11 +79,8 @@ void finishAtMaxIterations(SolveTracker& t, const Box& box, const Eigen::VectorX
 // so good particles exploit and poor ones explore (the adaptive scheme of the IPSO family the
 // paper cites as [10]); velocity clamped to max_velocity_fraction of the box.
 Summary solveIpso(const IpsoOptions& o, const IdentificationProblem& problem, Eigen::VectorXd* x) {
-  Summary summary;
-  SolveTracker t(problem, o.common, "IPSO", &summary);
-  Rng rng(o.common.seed);
-  const Box box(problem);
-  const Eigen::Index n = problem.numParameters();
+  SearchState search(problem, o.common, "IPSO");
+  auto& [summary, t, rng, box, n] = search;
   const auto count = static_cast<std::size_t>(o.swarm_size);
   std::vector<Eigen::VectorXd> pos(count), vel(count), pbest(count);
   std::vector<double> f(count), fbest(count);
@@ -136,11 +146,8 @@ Summary solveIpso(const IpsoOptions& o, const IdentificationProblem& problem, Ei
 // size adapts per temperature level toward a target acceptance ratio (Corana et al. 1987), the
 // Metropolis rule, geometric cooling, and the best point kept (the "modified" parts).
 Summary solveGaMsaa(const GaMsaaOptions& o, const IdentificationProblem& problem, Eigen::VectorXd* x) {
-  Summary summary;
-  SolveTracker t(problem, o.common, "GA-MSAA", &summary);
-  Rng rng(o.common.seed);
-  const Box box(problem);
-  const Eigen::Index n = problem.numParameters();
+  SearchState search(problem, o.common, "GA-MSAA");
+  auto& [summary, t, rng, box, n] = search;
   const auto pop = static_cast<std::size_t>(o.population);
 
   double best_f = t.cost(*x);
@@ -246,11 +253,8 @@ Summary solveGaMsaa(const GaMsaaOptions& o, const IdentificationProblem& problem
 // it improves; δ ← ηδ, d = δ / c.
 Summary solveEkfQibas(const EkfQibasOptions& o, const IdentificationProblem& problem,
                       Eigen::VectorXd* x) {
-  Summary summary;
-  SolveTracker t(problem, o.common, "EKF-QIBAS", &summary);
-  Rng rng(o.common.seed);
-  const Box box(problem);
-  const Eigen::Index n = problem.numParameters();
+  SearchState search(problem, o.common, "EKF-QIBAS");
+  auto& [summary, t, rng, box, n] = search;
 
   double best_f = t.cost(*x);
   t.record(0, *x, best_f);
