@@ -54,6 +54,9 @@ class Section {
       const double v = *n->value<double>();
       if (!std::isfinite(v)) throw std::invalid_argument(at(key) + ": must be finite");
       return v;
+    } else if constexpr (std::is_same_v<T, bool>) {
+      if (!n->is_boolean()) throw std::invalid_argument(at(key) + ": expected true or false");
+      return *n->value<bool>();
     } else if constexpr (std::is_same_v<T, long>) {
       if (!n->is_integer()) throw std::invalid_argument(at(key) + ": expected an integer");
       return static_cast<long>(*n->value<int64_t>());
@@ -167,6 +170,7 @@ ExperimentConfig loadExperimentConfig(const std::string& path) {
   c.scenario_seed = static_cast<std::uint64_t>(cal.integer("seed", 20230919, 0, 1L << 62));
   c.calibration_poses = static_cast<int>(cal.integer("poses", c.calibration_poses, 20, 100000));
   c.train_fraction = cal.number("train_fraction", c.train_fraction, 0.1, 0.95);
+  if (const auto at_tool = cal.get<bool>("smr_at_tool_point")) c.smr_at_tool_point = *at_tool;
   cal.rejectUnknown();
 
   Section met(path, "metrology", table("metrology"));
@@ -252,11 +256,14 @@ ExperimentConfig effectiveConfig(const ExperimentConfig& config, const RunOption
 
 namespace {
 
-calibration::PaperScenario buildScenario(const ExperimentConfig& c) {
+calibration::PaperScenario buildScenario(const ExperimentConfig& c,
+                                         const toolpath::Placement& placement) {
   calibration::ScenarioOptions so;
   so.name = c.scenario;
   so.seed = c.scenario_seed;
   so.num_poses = c.calibration_poses;
+  // Paper §2: "the SMR replaces the smoothing tool" — measured where the path is run.
+  if (c.smr_at_tool_point) so.flange_p_smr_m = placement.flange_T_tool.translation();
   return calibration::makeScenario(so);
 }
 
@@ -313,10 +320,10 @@ ExperimentSetup prepareExperiment(const ExperimentConfig& input, const RunOption
                          c.calibration_poses));
   }
   // The true robot and one protocol case of tracker measurements.
-  calibration::PaperScenario scenario = buildScenario(c);
+  const toolpath::Placement placement;
+  calibration::PaperScenario scenario = buildScenario(c, placement);
   calibration::CalibrationProblem problem = buildProblem(c, scenario);
   const double bc_rmse = problem.testRmse(Eigen::VectorXd::Zero(problem.numParameters()));
-  const toolpath::Placement placement;
   // Robot and tool: the controller (nominal) and the true robot both carry the smoothing tool.
   kinematics::RobotModel controller =
       toolpath::mountTool(scenario.nominal, scenario.flange_T_smr, placement.flange_T_tool);

@@ -55,6 +55,9 @@ struct ExperimentConfig {
   std::uint64_t scenario_seed = 20230919;
   int calibration_poses = 150;     ///< one protocol case (paper §3.2.1: 150 samples)
   double train_fraction = 0.8;
+  /// The reflector at the tool's contact point (paper §2: "the SMR replaces the smoothing tool"),
+  /// else at the scenario's default nest (150 mm on the flange axis, 100 mm short of the tool).
+  bool smr_at_tool_point = true;
   // [metrology]
   double aperture_fraction = 0.8;
   double band_min_mm = 1.0, band_max_mm = 10.0;

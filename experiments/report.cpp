@@ -296,11 +296,11 @@ fs::path writeReport(const std::vector<ExperimentResult>& results, const json& s
         const fs::path png = img / fmt::format("exp{}_{}_{}.png", id, g.config.name,
                                                stage == 0 ? "initial" : "final");
         io::MapPngOptions mo;
-        mo.title = fmt::format("Exp {} {} — {}", id, g.config.name, what);
+        mo.title = fmt::format("Exp {} {} - {}", id, g.config.name, what);
         mo.min_map_px = 360;
         mo.pv_m = ev.statistics.pv_m;
         mo.rms_m = ev.statistics.rms_m;
-        mo.annotation_note = fmt::format("in Φ{:.0f} mm", ev.aperture.outer_diameter_m * 1e3);
+        mo.annotation_note = fmt::format("in D{:.0f} mm", ev.aperture.outer_diameter_m * 1e3);
         io::writeMapPng(inAperture(ev), png, mo);
         h << figure(png, fmt::format("Experiment {} group {}, {} surface: piston/tilt removed, "
                                      "1–10 mm FFT band-pass, {:.0f} % aperture (Φ{:.0f} of "
@@ -401,17 +401,23 @@ fs::path writeReport(const std::vector<ExperimentResult>& results, const json& s
     }
     h << "<table><tr><th>group</th><th>e_n mean mm</th><th>e_n std mm</th><th>e_t rms mm</th>"
          "<th>tilt rms µrad</th><th>|Δp| rms mm</th><th>lift-off points</th>"
-         "<th>partial contact points</th></tr>\n";
+         "<th>partial contact points</th><th>overhang points</th><th>lifted share of the "
+         "contact</th><th>mean p on the part kPa</th></tr>\n";
     for (const json& g : e["groups"]) {
       h << fmt::format("<tr><td class=l>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>"
-                       "<td>{}</td><td>{}</td><td>{}</td></tr>\n",
+                       "<td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
                        g["name"].get<std::string>(), cell(g["path_en_mean_mm"], "{:.4f}"),
                        cell(g["path_en_std_mm"], "{:.4f}"), cell(g["path_et_rms_mm"], "{:.4f}"),
                        cell(g["path_tilt_rms_urad"], "{:.1f}"),
                        cell(g["path_position_rms_mm"], "{:.4f}"), g["lift_off_points"].dump(),
-                       g["partial_contact_points"].dump());
+                       g["partial_contact_points"].dump(), g["overhang_points"].dump(),
+                       cell(g["mean_lifted_fraction"], "{:.4f}"),
+                       cell(g["mean_on_part_pressure_kPa"], "{:.3f}"));
     }
-    h << "</table>\n";
+    h << "</table><p>Contact: a point is in partial contact where p ≥ 0 clamps part of the pad "
+         "(tilt k_t·δθ, ripple or low force); it overhangs where less than 99 % of the pad is on "
+         "the part (then F/A_contact grows); the lifted share is the dwell-weighted mean share of "
+         "the contact area with p = 0.</p>\n";
   }
 
   // Calibration comparison: the identified models the groups used.

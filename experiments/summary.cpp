@@ -90,6 +90,10 @@ json summaryJson(const std::vector<ExperimentResult>& results, bool quick) {
       j["lift_off_points"] = g.pressure.lift_off_points;
       j["partial_contact_points"] = g.pressure.partial_contact_points;
       j["mean_pressure_kPa"] = g.pressure.mean_pressure_Pa * 1e-3;
+      j["mean_on_part_pressure_kPa"] = g.pressure.mean_on_part_pressure_Pa * 1e-3;
+      j["overhang_points"] = g.pressure.overhang_points;
+      j["mean_contact_fraction"] = g.pressure.mean_contact_fraction;
+      j["mean_lifted_fraction"] = g.pressure.mean_lifted_fraction;
       j["removal_time_s"] = g.removal.time_s;
       j["time_s"] = g.time_s;
       j["paper"] = {{"initial_pv_nm", optional(g.config.paper.initial_pv_nm)},
