@@ -67,6 +67,7 @@ TEST_CASE("fit: recovers the Preston coefficient that produced the BC targets") 
   options.parameters = {"process.preston_m2_per_N"};
   options.max_evaluations = 30;
   options.objective_target = 1e-8;
+  options.objective_tolerance = 1e-10;  // converge on the parameter, not just a small misfit
   const FitResult fit = fitBaseline(config, run, options);
   INFO(fit.BriefReport());
   REQUIRE(fit.values.size() == 1);
