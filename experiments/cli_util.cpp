@@ -1,6 +1,8 @@
 #include "experiments/cli_util.hpp"
 
 #include <charconv>
+#include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
@@ -41,6 +43,14 @@ std::vector<double> parseDoubleList(std::string_view text,
 }
 
 void printJson(const nlohmann::json& j) { std::puts(j.dump(2).c_str()); }
+
+std::string utcNow(const char* format) {
+  const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buffer[64];
+  return std::strftime(buffer, sizeof buffer, format, &tm) ? buffer : "";
+}
 
 std::function<void(const std::string&)> stderrProgress(bool quiet) {
   if (quiet || !::isatty(::fileno(stderr))) return {};

@@ -20,6 +20,9 @@ std::vector<double> parseDoubleList(std::string_view text,
 /// Prints `j` to stdout, pretty (2 spaces), followed by a newline.
 void printJson(const nlohmann::json& j);
 
+/// The current UTC time formatted by strftime (default ISO 8601, "2026-12-14T05:00:00Z").
+std::string utcNow(const char* format = "%Y-%m-%dT%H:%M:%SZ");
+
 /// A one-line progress display on stderr (each report overwrites the line), or an empty
 /// function when `quiet` or stderr is not a terminal. clearProgress() erases the line.
 std::function<void(const std::string&)> stderrProgress(bool quiet);

@@ -48,15 +48,6 @@ std::string upper(std::string s) {
   return s;
 }
 
-std::string utcNow() {
-  const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
-
 json identifiabilityJson(const cal::IdentifiabilityReport& id) {
   json params = json::array();
   for (const cal::ParameterReport& p : id.parameters) {

@@ -2,9 +2,7 @@
 // most two process parameters per experiment so that its BC group matches the paper's
 // after-smoothing PV and rms, and writes the fitted values, with the date, into the config.
 
-#include <chrono>
 #include <cstdio>
-#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -34,15 +32,6 @@ struct FitArgs {
   bool quiet = false;
   bool json = false;
 };
-
-std::string todayUtc() {
-  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  std::tm tm{};
-  gmtime_r(&now, &tm);
-  char buf[16];
-  std::strftime(buf, sizeof buf, "%Y-%m-%d", &tm);
-  return buf;
-}
 
 std::string readFile(const std::string& path) {
   std::ifstream in(path);
@@ -107,7 +96,7 @@ void fitCommand(const FitArgs& a) {
     const FitResult fit = fitBaseline(configs[i], run, options, progress);
     clearProgress(progress);
     if (write) {
-      replaceFile(files[i], configTextWithFit(readFile(files[i]), fit, todayUtc(),
+      replaceFile(files[i], configTextWithFit(readFile(files[i]), fit, utcNow("%Y-%m-%d"),
                                               smoothsim::kGitRevision));
     }
     all.push_back(fitJson(fit, files[i], write));

@@ -47,16 +47,6 @@ struct MeasureSettings {
   std::string out;
 };
 
-/// ISO 8601 UTC time of now, for provenance.
-std::string utcNow() {
-  const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buffer[32];
-  std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buffer;
-}
-
 mt::EvaluateOptions evaluateOptions(const MeasureSettings& s, bool want_psd) {
   mt::EvaluateOptions o;
   o.remove_terms = mt::fringeTermsByName(s.remove);

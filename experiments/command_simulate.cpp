@@ -30,15 +30,6 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-std::string utcNow() {
-  const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buffer[32];
-  std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buffer;
-}
-
 /// Amplitude (half PV) of the configured ripple pattern in `s`: least-squares fit of the pattern
 /// at phase 0 and π/2 plus a constant over the valid pixels.
 double rippleAmplitude(const metrology::Surface& s, removal::RippleSpec ripple) {
