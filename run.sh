@@ -15,6 +15,9 @@ PACKAGES=(
   libeigen3-dev libfftw3-dev libhdf5-dev libopencv-dev
   catch2 libcli11-dev libfmt-dev libtomlplusplus-dev nlohmann-json3-dev
   libplplot-dev plplot-driver-cairo libbenchmark-dev
+  openmpi-bin libopenmpi-dev  # smoothsim sweep across processes/machines (mpirun)
+  libceres-dev                # bench: our LM/CILM against Ceres Solver on the same problem
+  clang libclang-rt-14-dev    # libFuzzer targets and the sanitizer build
   chromium  # the report test renders the page headless
 )
 
