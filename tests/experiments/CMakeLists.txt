@@ -11,4 +11,4 @@ target_link_libraries(report_render_test PRIVATE ${OpenCV_LIBS} smoothsim_warnin
 add_test(NAME experiments:report_renders_in_headless_chromium
          COMMAND report_render_test $<TARGET_FILE:smoothsim> ${PROJECT_SOURCE_DIR}/experiments/configs)
 set_tests_properties(experiments:report_renders_in_headless_chromium PROPERTIES
-                     SKIP_RETURN_CODE 77 TIMEOUT 300)
+                     SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS browser)
