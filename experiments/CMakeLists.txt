@@ -10,7 +10,8 @@ target_link_libraries(smoothsim_cli PUBLIC CLI11::CLI11 nlohmann_json::nlohmann_
                       PRIVATE smoothsim_warnings)
 add_dependencies(smoothsim_cli smoothsim_git_revision)
 # Link every module (and io target) that exists so far, in dependency order.
-foreach(module IN ITEMS kinematics metrology metrology_io calibration calibration_io toolpath removal)
+foreach(module IN ITEMS kinematics metrology atomic_file metrology_io calibration calibration_io toolpath
+                    removal)
   if(TARGET smoothsim_${module})
     target_link_libraries(smoothsim_cli PUBLIC smoothsim::${module})
   endif()

@@ -16,3 +16,6 @@ if(TARGET smoothsim)
                              SMOOTHSIM_BINARY="$<TARGET_FILE:smoothsim>")
   add_dependencies(metrology_io_test smoothsim)
 endif()
+
+# The atomic output helper (its own small executable: it needs none of the format libraries).
+smoothsim_test(NAME atomic_file_test SOURCES atomic_file_test.cpp DEPS smoothsim::atomic_file)
