@@ -6,12 +6,13 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
-#include <fstream>
 #include <limits>
 #include <map>
+#include <ostream>
 
 #include <fmt/format.h>
 
+#include "metrology/io/atomic_file.hpp"
 #include "metrology/io/binary_reader.hpp"
 #include "metrology/io/surface_io.hpp"
 
@@ -176,11 +177,13 @@ void writeGsf(const Surface& surface, const std::filesystem::path& path, std::st
       for (int b = 0; b < 4; ++b) data[k++] = static_cast<char>((bits >> (8 * b)) & 0xffU);
     }
   }
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) detail::fail(path, "cannot open for writing");
-  out.write(header.data(), static_cast<std::streamsize>(header.size()));
-  out.write(data.data(), static_cast<std::streamsize>(data.size()));
-  if (!out) detail::fail(path, "write error");
+  smoothsim::io::writeStreamAtomically(
+      path,
+      [&](std::ostream& out) {
+        out.write(header.data(), static_cast<std::streamsize>(header.size()));
+        out.write(data.data(), static_cast<std::streamsize>(data.size()));
+      },
+      /*binary=*/true);
 }
 
 }  // namespace smoothsim::metrology::io

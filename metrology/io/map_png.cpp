@@ -12,6 +12,8 @@
 
 #include <fmt/format.h>
 
+#include "metrology/io/atomic_file.hpp"
+
 namespace smoothsim::metrology::io {
 namespace {
 
@@ -159,14 +161,17 @@ MapPngLayout writeMapPng(const Surface& surface, const std::filesystem::path& pn
   if (!options.annotation_note.empty()) annotation += "  " + options.annotation_note;
   putText(image, annotation, {margin, 48});
 
-  try {
-    if (!cv::imwrite(png_path.string(), image)) {
-      throw std::runtime_error(fmt::format("{}: cannot write the PNG", png_path.string()));
+  // The temporary keeps the .png extension last: imwrite picks the encoder from it.
+  smoothsim::io::writeAtomically(png_path, [&](const std::filesystem::path& tmp) {
+    try {
+      if (!cv::imwrite(tmp.string(), image)) {
+        throw std::runtime_error(fmt::format("{}: cannot write the PNG", png_path.string()));
+      }
+    } catch (const cv::Exception& e) {
+      throw std::runtime_error(fmt::format("{}: cannot write the PNG ({})", png_path.string(),
+                                           e.what()));
     }
-  } catch (const cv::Exception& e) {
-    throw std::runtime_error(fmt::format("{}: cannot write the PNG ({})", png_path.string(),
-                                         e.what()));
-  }
+  });
   return layout;
 }
 

@@ -11,6 +11,8 @@
 
 #include <fmt/format.h>
 
+#include "metrology/io/atomic_file.hpp"
+
 namespace smoothsim::metrology::io {
 namespace {
 
@@ -39,21 +41,21 @@ void checkSize(int width, int height) {
   }
 }
 
-/// PLplot exits the process if it cannot open its output: check that we can, beforehand.
-void checkWritable(const std::filesystem::path& path) {
-  std::ofstream probe(path, std::ios::binary | std::ios::trunc);
-  if (!probe) throw std::runtime_error(fmt::format("{}: cannot open for writing", path.string()));
-}
-
-/// One PLplot stream on the pngcairo device, closed (and the previous stream restored) at scope
-/// exit; sets the white/black colour map before plinit so axes are visible.
+/// One PLplot stream on the pngcairo device writing a temporary file (io::AtomicFile); finish()
+/// closes the stream and renames the complete PNG onto `path`. Closed without finish() (an
+/// exception while drawing), the temporary is removed and `path` is untouched. The previous
+/// stream is restored either way. Sets the white/black colour map before plinit so axes show.
 class PngStream {
  public:
-  PngStream(const std::filesystem::path& path, int width, int height) {
+  PngStream(const std::filesystem::path& path, int width, int height) : file_(path) {
+    // PLplot exits the process if it cannot open its output: check that we can, beforehand.
+    if (!std::ofstream(file_.path(), std::ios::binary | std::ios::trunc)) {
+      throw std::runtime_error(fmt::format("{}: cannot open for writing", path.string()));
+    }
     plgstrm(&previous_);
     plmkstrm(&stream_);
     plsdev("pngcairo");
-    plsfnam(path.c_str());
+    plsfnam(file_.path().c_str());
     plspage(0.0, 0.0, width, height, 0, 0);
     plscmap0n(kFirstSeries + static_cast<int>(kSeriesColours.size()));
     plscol0(kBackground, 255, 255, 255);
@@ -68,14 +70,27 @@ class PngStream {
   }
   PngStream(const PngStream&) = delete;
   PngStream& operator=(const PngStream&) = delete;
-  ~PngStream() {
-    plend1();
-    plsstrm(previous_);
+  ~PngStream() { close(); }
+
+  /// Ends the plot and publishes the PNG under its final name.
+  void finish() {
+    close();
+    file_.commit();
   }
 
  private:
+  void close() {
+    if (open_) {
+      plend1();
+      plsstrm(previous_);
+      open_ = false;
+    }
+  }
+
+  smoothsim::io::AtomicFile file_;
   PLINT previous_ = 0;
   PLINT stream_ = 0;
+  bool open_ = true;
 };
 
 struct Range {
@@ -212,8 +227,7 @@ void writeLinePlotPng(const LinePlot& plot, const std::filesystem::path& png_pat
   const auto [x0, x1] = worldRange(xr, plot.log_x, plot.x_range);
   const auto [y0, y1] = worldRange(yr, plot.log_y, plot.y_range);
 
-  checkWritable(png_path);
-  const PngStream stream(png_path, plot.width_px, plot.height_px);
+  PngStream stream(png_path, plot.width_px, plot.height_px);
   plvpor(0.11, 0.96, 0.12, 0.91);
   plwind(x0, x1, y0, y1);
   drawAxes(plot.log_x ? "bcnstl" : "bcnst", plot.log_y ? "bcnstl" : "bcnst", plot.title,
@@ -241,6 +255,7 @@ void writeLinePlotPng(const LinePlot& plot, const std::filesystem::path& png_pat
   }
   plwidth(1.0);
   drawLegend(labels, opts, colours);
+  stream.finish();
 }
 
 void writeBarChartPng(const BarChart& chart, const std::filesystem::path& png_path) {
@@ -279,8 +294,7 @@ void writeBarChartPng(const BarChart& chart, const std::filesystem::path& png_pa
   const double x0 = 0.4, x1 = static_cast<double>(n_cat) + 0.6;
   const auto world = [&](double v) { return chart.log_y ? std::log10(v) : v; };
 
-  checkWritable(png_path);
-  const PngStream stream(png_path, chart.width_px, chart.height_px);
+  PngStream stream(png_path, chart.width_px, chart.height_px);
   plvpor(0.11, 0.96, 0.15, 0.91);
   plwind(x0, x1, y0, y1);
   drawAxes("bc", chart.log_y ? "bcnstl" : "bcnst", chart.title, "", chart.y_label);
@@ -322,6 +336,7 @@ void writeBarChartPng(const BarChart& chart, const std::filesystem::path& png_pa
     colours.push_back(seriesColour(s));
   }
   drawLegend(labels, opts, colours);
+  stream.finish();
 }
 
 }  // namespace smoothsim::metrology::io

@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "metrology/io/atomic_file.hpp"
 #include "metrology/io/binary_reader.hpp"
 #include "metrology/io/h5_util.hpp"
 #include "metrology/io/surface_io.hpp"
@@ -152,44 +153,51 @@ void writeSurfaceH5(const Surface& surface, const std::filesystem::path& path,
         "mask {}×{})", path.string(), surface.ny(), surface.nx(), surface.valid.rows(),
         surface.valid.cols()));
   }
-  const detail::H5Quiet quiet;
-  H5Handle file(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
-  if (!file.valid()) fail(path, "cannot create the HDF5 file");
+  // Written to a temporary and renamed (io::AtomicFile): every handle below closes at the end
+  // of the lambda, before the rename; errors still name the final path.
+  smoothsim::io::writeAtomically(path, [&](const std::filesystem::path& tmp) {
+    const detail::H5Quiet quiet;
+    H5Handle file(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
+    if (!file.valid()) fail(path, "cannot create the HDF5 file");
 
-  const hsize_t dims[2] = {static_cast<hsize_t>(surface.ny()), static_cast<hsize_t>(surface.nx())};
-  H5Handle space(H5Screate_simple(2, dims, nullptr), H5Sclose);
-  {
-    H5Handle dset(H5Dcreate2(file.get(), "/height_m", H5T_IEEE_F64LE, space.get(), H5P_DEFAULT,
-                             H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
-    if (!dset.valid() || H5Dwrite(dset.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT,
-                                  surface.height_m.data()) < 0) {
-      fail(path, "cannot write /height_m");
+    const hsize_t dims[2] = {static_cast<hsize_t>(surface.ny()),
+                             static_cast<hsize_t>(surface.nx())};
+    H5Handle space(H5Screate_simple(2, dims, nullptr), H5Sclose);
+    {
+      H5Handle dset(H5Dcreate2(file.get(), "/height_m", H5T_IEEE_F64LE, space.get(), H5P_DEFAULT,
+                               H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
+      if (!dset.valid() || H5Dwrite(dset.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT,
+                                    surface.height_m.data()) < 0) {
+        fail(path, "cannot write /height_m");
+      }
     }
-  }
-  {
-    std::vector<std::uint8_t> valid(static_cast<std::size_t>(surface.nx() * surface.ny()));
-    for (Eigen::Index iy = 0, k = 0; iy < surface.ny(); ++iy) {
-      for (Eigen::Index ix = 0; ix < surface.nx(); ++ix) valid[k++] = surface.valid(iy, ix) ? 1 : 0;
+    {
+      std::vector<std::uint8_t> valid(static_cast<std::size_t>(surface.nx() * surface.ny()));
+      for (Eigen::Index iy = 0, k = 0; iy < surface.ny(); ++iy) {
+        for (Eigen::Index ix = 0; ix < surface.nx(); ++ix) {
+          valid[k++] = surface.valid(iy, ix) ? 1 : 0;
+        }
+      }
+      H5Handle dset(H5Dcreate2(file.get(), "/valid", H5T_STD_U8LE, space.get(), H5P_DEFAULT,
+                               H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
+      if (!dset.valid() || H5Dwrite(dset.get(), H5T_NATIVE_UINT8, H5S_ALL, H5S_ALL, H5P_DEFAULT,
+                                    valid.data()) < 0) {
+        fail(path, "cannot write /valid");
+      }
     }
-    H5Handle dset(H5Dcreate2(file.get(), "/valid", H5T_STD_U8LE, space.get(), H5P_DEFAULT,
-                             H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
-    if (!dset.valid() || H5Dwrite(dset.get(), H5T_NATIVE_UINT8, H5S_ALL, H5S_ALL, H5P_DEFAULT,
-                                  valid.data()) < 0) {
-      fail(path, "cannot write /valid");
-    }
-  }
-  H5Handle root(H5Gopen2(file.get(), "/", H5P_DEFAULT), H5Gclose);
-  detail::writeDoubleAttribute(root.get(), "dx_m", surface.dx_m, path);
-  detail::writeDoubleAttribute(root.get(), "dy_m", surface.dy_m, path);
-  detail::writeDoubleAttribute(root.get(), "x0_m", surface.x0_m, path);
-  detail::writeDoubleAttribute(root.get(), "y0_m", surface.y0_m, path);
-  detail::writeStringAttribute(root.get(), "units", "m", path);
-  H5Handle group(H5Gcreate2(file.get(), "/provenance", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-                 H5Gclose);
-  if (!group.valid()) fail(path, "cannot create /provenance");
-  detail::writeStringAttribute(group.get(), "source", provenance.source, path);
-  detail::writeStringAttribute(group.get(), "git_revision", provenance.git_revision, path);
-  detail::writeStringAttribute(group.get(), "date", provenance.date, path);
+    H5Handle root(H5Gopen2(file.get(), "/", H5P_DEFAULT), H5Gclose);
+    detail::writeDoubleAttribute(root.get(), "dx_m", surface.dx_m, path);
+    detail::writeDoubleAttribute(root.get(), "dy_m", surface.dy_m, path);
+    detail::writeDoubleAttribute(root.get(), "x0_m", surface.x0_m, path);
+    detail::writeDoubleAttribute(root.get(), "y0_m", surface.y0_m, path);
+    detail::writeStringAttribute(root.get(), "units", "m", path);
+    H5Handle group(H5Gcreate2(file.get(), "/provenance", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                   H5Gclose);
+    if (!group.valid()) fail(path, "cannot create /provenance");
+    detail::writeStringAttribute(group.get(), "source", provenance.source, path);
+    detail::writeStringAttribute(group.get(), "git_revision", provenance.git_revision, path);
+    detail::writeStringAttribute(group.get(), "date", provenance.date, path);
+  });
 }
 
 Surface readSurfaceH5(const std::filesystem::path& path, Provenance* provenance) {
