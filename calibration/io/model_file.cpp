@@ -9,6 +9,8 @@
 
 #include <fmt/format.h>
 
+#include "metrology/io/atomic_file.hpp"
+
 namespace smoothsim::calibration::io {
 namespace km = kinematics;
 using nlohmann::json;
@@ -199,10 +201,7 @@ ModelFile modelFromJson(const json& j, const std::string& source) {
 }
 
 void writeModelFile(const ModelFile& file, const std::string& path) {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error(fmt::format("{}: cannot open for writing", path));
-  out << toJson(file).dump(2) << '\n';
-  if (!out) throw std::runtime_error(fmt::format("{}: write error", path));
+  smoothsim::io::writeTextAtomically(path, toJson(file).dump(2) + '\n');
 }
 
 ModelFile readModelFile(const std::string& path) {
