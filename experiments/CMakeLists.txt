@@ -33,7 +33,7 @@ target_sources(smoothsim_cli PRIVATE pipeline.cpp fit.cpp summary.cpp report.cpp
 # from Debian's libtomlplusplus-dev.
 find_package(tomlplusplus REQUIRED)
 target_sources(smoothsim_cli PRIVATE simulate_config.cpp)
-target_link_libraries(smoothsim_cli PRIVATE tomlplusplus::tomlplusplus)
+target_link_libraries(smoothsim_cli PUBLIC tomlplusplus::tomlplusplus)  # in simulate_config.hpp
 
 add_executable(smoothsim main.cpp)
 target_link_libraries(smoothsim PRIVATE smoothsim_cli smoothsim_warnings)

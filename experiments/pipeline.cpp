@@ -3,16 +3,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 #include <numbers>
 #include <set>
 #include <sstream>
 #include <stdexcept>
 #include <type_traits>
 #include <variant>
-
-#include <unistd.h>
 
 #include <fmt/format.h>
 #include <toml++/toml.h>
@@ -95,31 +91,9 @@ class Section {
   std::set<std::string> read_;
 };
 
-/// The removal sections, handed to simulate's parser through a file of their own (it reads
-/// files); the copy is deleted afterwards. Its line numbers refer to that copy, so the error
-/// message says which file the keys came from.
+/// The removal sections, read by simulate's parser (their keys and lines name `path`).
 SimulateConfig parseRemovalSections(const std::string& path, const toml::table& root) {
-  toml::table removal;
-  for (const char* section : {"surface", "tool", "process", "engine"}) {
-    if (const toml::table* t = root.get_as<toml::table>(section)) removal.insert(section, *t);
-  }
-  const auto tmp = std::filesystem::temp_directory_path() /
-                   fmt::format("smoothsim_removal_{}_{}.toml", ::getpid(),
-                               std::filesystem::path(path).stem().string());
-  {
-    std::ofstream out(tmp);
-    if (!out) throw std::runtime_error(fmt::format("cannot write {}", tmp.string()));
-    out << removal << "\n";
-  }
-  try {
-    SimulateConfig c = parseSimulateConfig(tmp.string());
-    std::filesystem::remove(tmp);
-    return c;
-  } catch (const std::exception& e) {
-    std::filesystem::remove(tmp);
-    throw std::invalid_argument(fmt::format(
-        "{}: in the removal sections [surface]/[tool]/[process]/[engine]: {}", path, e.what()));
-  }
+  return parseSimulateConfig(root, path, {"surface", "tool", "process", "engine"});
 }
 
 std::optional<double> paperValue(Section& s, const std::string& key) {
@@ -129,13 +103,10 @@ std::optional<double> paperValue(Section& s, const std::string& key) {
 }  // namespace
 
 ExperimentConfig loadExperimentConfig(const std::string& path) {
-  toml::table root;
-  try {
-    root = toml::parse_file(path);
-  } catch (const toml::parse_error& e) {
-    throw std::runtime_error(fmt::format("{}: line {}: {}", path, e.source().begin.line,
-                                         e.description()));
-  }
+  return loadExperimentConfig(readTomlFile(path), path);
+}
+
+ExperimentConfig loadExperimentConfig(const toml::table& root, const std::string& path) {
   static const std::set<std::string> kSections{"experiment", "calibration", "metrology", "quick",
                                                "fit",        "group",       "surface",   "tool",
                                                "process",    "engine"};

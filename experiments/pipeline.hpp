@@ -76,6 +76,11 @@ struct ExperimentConfig {
 /// (naming the key and its line).
 ExperimentConfig loadExperimentConfig(const std::string& path);
 
+/// The same from an already parsed table (e.g. a config with a sweep's overrides applied):
+/// `source` names it in the messages and becomes ExperimentConfig::path; each key's line is
+/// that of its node's own source.
+ExperimentConfig loadExperimentConfig(const toml::table& root, const std::string& source);
+
 struct RunOptions {
   bool quick = false;                 ///< apply [quick]
   std::optional<std::uint64_t> seed;  ///< replaces every seed by seed + offset (scenario, surfaces)

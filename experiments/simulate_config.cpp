@@ -1,5 +1,6 @@
 #include "experiments/simulate_config.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <functional>
@@ -185,7 +186,9 @@ removal::PlanarRasterSpec SimulateConfig::raster() const {
   return r;
 }
 
-SimulateConfig parseSimulateConfig(const std::string& path) {
+toml::table readTomlFile(const std::string& path) { return parseTomlText(readConfigText(path), path); }
+
+std::string readConfigText(const std::string& path) {
   // Read with stdio and parse from memory: toml::parse_file's stream code trips GCC 12's
   // -Wnull-dereference inside libstdc++.
   std::string document;
@@ -199,13 +202,24 @@ SimulateConfig parseSimulateConfig(const std::string& path) {
     std::fclose(f);
     if (failed) throw std::runtime_error(path + ": read error");
   }
-  toml::table root;
+  return document;
+}
+
+toml::table parseTomlText(const std::string& text, const std::string& source) {
   try {
-    root = toml::parse(document, path);
+    return toml::parse(text, source);
   } catch (const toml::parse_error& e) {
-    throw std::runtime_error(fmt::format("{}: line {}: {}", path, e.source().begin.line,
+    throw std::runtime_error(fmt::format("{}: line {}: {}", source, e.source().begin.line,
                                          e.description()));
   }
+}
+
+SimulateConfig parseSimulateConfig(const std::string& path) {
+  return parseSimulateConfig(readTomlFile(path), path);
+}
+
+SimulateConfig parseSimulateConfig(const toml::table& root, const std::string& path,
+                                   const std::vector<std::string>& only_sections) {
   SimulateConfig config;
   // The preset comes first: the other [surface] keys override it.
   if (const toml::node* preset = root.at_path("surface.preset").node()) {
@@ -220,6 +234,10 @@ SimulateConfig parseSimulateConfig(const std::string& path) {
   std::map<std::string, std::string> key_of_field;
   for (auto&& [section_name, section_node] : root) {
     const std::string section(section_name.str());
+    if (!only_sections.empty() &&
+        std::find(only_sections.begin(), only_sections.end(), section) == only_sections.end()) {
+      continue;
+    }
     const toml::table* table = section_node.as_table();
     if (!table) {
       throw std::invalid_argument(fmt::format(

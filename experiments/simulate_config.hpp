@@ -6,6 +6,9 @@
 
 #include <map>
 #include <string>
+#include <vector>
+
+#include <toml++/toml.h>
 
 #include "removal/initial_surface.hpp"
 #include "removal/planar_raster.hpp"
@@ -29,8 +32,22 @@ struct SimulateConfig {
   [[nodiscard]] removal::PlanarRasterSpec raster() const;
 };
 
+/// Reads and parses a TOML file. Throws std::runtime_error if it cannot be read or is not TOML
+/// (with the path and the line).
+toml::table readTomlFile(const std::string& path);
+/// The two steps of readTomlFile: the file's text (std::runtime_error naming the path), and the
+/// parse of a text that `source` names (std::runtime_error with the line).
+std::string readConfigText(const std::string& path);
+toml::table parseTomlText(const std::string& text, const std::string& source);
+
 /// Parses and validates the file. Throws std::runtime_error if it cannot be read or is not TOML
 /// (with the line), std::invalid_argument for unknown keys / bad values (with key and line).
 SimulateConfig parseSimulateConfig(const std::string& path);
+
+/// The same from an already parsed table; `source` names it in the messages (the lines are those
+/// of the nodes' own source). With `only_sections`, the other top-level entries are skipped (the
+/// caller reads them: the experiment config's own sections).
+SimulateConfig parseSimulateConfig(const toml::table& root, const std::string& source,
+                                   const std::vector<std::string>& only_sections = {});
 
 }  // namespace smoothsim::cli
