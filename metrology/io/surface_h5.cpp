@@ -234,7 +234,9 @@ Surface readSurfaceH5(const std::filesystem::path& path, Provenance* provenance)
   for (Eigen::Index iy = 0, k = 0; iy < rows; ++iy) {
     for (Eigen::Index ix = 0; ix < cols; ++ix, ++k) {
       s.valid(iy, ix) = valid[static_cast<std::size_t>(k)] != 0.0;
-      if (s.valid(iy, ix) && !std::isfinite(s.height_m(iy, ix))) {
+      if (!s.valid(iy, ix)) {
+        s.height_m(iy, ix) = 0.0;  // Surface invariant; another writer may store anything (NaN)
+      } else if (!std::isfinite(s.height_m(iy, ix))) {
         fail(path, fmt::format("/height_m is not finite at valid pixel (row {}, column {})", iy, ix));
       }
     }
