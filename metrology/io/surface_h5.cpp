@@ -130,6 +130,18 @@ std::vector<double> readDataset2d(hid_t file, const std::string& name,
       dims[0] * dims[1] > (1ULL << 28)) {  // at most 2^28 pixels (2 GiB of doubles)
     fail(path, fmt::format("dataset {} has unsupported shape {} × {}", name, dims[0], dims[1]));
   }
+  // The shape is a header field: check it against the bytes the file stores before allocating
+  // (a few-kB file may declare 2^28 unwritten pixels, read as fill values). 1100 bounds the
+  // deflate ratio (at most 1032:1).
+  hsize_t file_bytes = 0;
+  H5Fget_filesize(file, &file_bytes);
+  const hsize_t stored = H5Dget_storage_size(dset.get());
+  const hsize_t declared = dims[0] * dims[1] * H5Tget_size(type.get());
+  if (stored == 0 || stored > file_bytes || declared > 1100 * stored) {
+    fail(path, fmt::format("dataset {} declares {} × {} values ({} bytes) but the file stores {} "
+                           "bytes of it (unwritten or truncated data)", name, dims[0], dims[1],
+                           declared, stored));
+  }
   std::vector<double> values(static_cast<std::size_t>(dims[0] * dims[1]));
   if (H5Dread(dset.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()) < 0) {
     fail(path, fmt::format("cannot read dataset {} (truncated or corrupt file)", name));
