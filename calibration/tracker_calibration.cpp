@@ -66,6 +66,25 @@ bool TrackerCalibrationOptions::IsValid(std::string* error) const {
   return registration.IsValid(error) && problem.IsValid(error);
 }
 
+IdentificationProblem trackerProblem(const km::RobotModel& nominal,
+                                     const RegistrationSummary& registration,
+                                     const MeasurementSet& train, const MeasurementSet& test,
+                                     TermSet terms, const ProblemOptions& options) {
+  TrackerModel registered;
+  registered.nominal = nominal;
+  registered.nominal.world_T_base = km::Pose::Identity();
+  registered.nominal.flange_T_tool = km::Pose::Identity();
+  registered.identified = registered.nominal;
+  registered.identified.world_T_base = registration.tracker_T_base;
+  registered.identified.flange_T_tool.translation() = registration.flange_p_smr_m.at(0);
+  registered.flange_p_smr_m = registration.flange_p_smr_m;
+  ProblemTerms problem_terms;
+  problem_terms.compliance =
+      terms == TermSet::kGeometricCompliance || terms == TermSet::kGeometricComplianceGain;
+  problem_terms.joint_gain = terms == TermSet::kGeometricComplianceGain;
+  return IdentificationProblem(registered, train, test, maskFor(terms), problem_terms, options);
+}
+
 TrackerCalibrationResult calibrateTracker(const km::RobotModel& nominal, const MeasurementSet& train,
                                           const MeasurementSet& test,
                                           const TrackerCalibrationOptions& options) {
@@ -74,15 +93,6 @@ TrackerCalibrationResult calibrateTracker(const km::RobotModel& nominal, const M
   if (!options.IsValid(&why)) throw std::invalid_argument(why);
   TrackerCalibrationResult out;
   out.registration = registerFrames(nominal, train, options.registration);
-
-  TrackerModel registered;
-  registered.nominal = nominal;
-  registered.nominal.world_T_base = km::Pose::Identity();
-  registered.nominal.flange_T_tool = km::Pose::Identity();
-  registered.identified = registered.nominal;
-  registered.identified.world_T_base = out.registration.tracker_T_base;
-  registered.identified.flange_T_tool.translation() = out.registration.flange_p_smr_m[0];
-  registered.flange_p_smr_m = out.registration.flange_p_smr_m;
 
   IdentifierOptions identifier = defaultOptions(options.method);
   std::visit([&](auto& o) {
@@ -100,11 +110,8 @@ TrackerCalibrationResult calibrateTracker(const km::RobotModel& nominal, const M
     }
   }, identifier);
 
-  ProblemTerms terms;
-  terms.compliance = options.terms == TermSet::kGeometricCompliance ||
-                     options.terms == TermSet::kGeometricComplianceGain;
-  terms.joint_gain = options.terms == TermSet::kGeometricComplianceGain;
-  IdentificationProblem problem(registered, train, test, maskFor(options.terms), terms, options.problem);
+  IdentificationProblem problem =
+      trackerProblem(nominal, out.registration, train, test, options.terms, options.problem);
   if (static_cast<int>(train.size()) < problem.numParameters()) {
     throw std::invalid_argument(fmt::format("{} training measurements, fewer than the {} free parameters",
                                             train.size(), problem.numParameters()));

@@ -56,6 +56,15 @@ struct TrackerCalibrationResult {
   double time_s = 0.0;                   ///< registration + identification
 };
 
+/// The identification problem calibrateTracker solves: start = `nominal` with the registered
+/// tracker_T_base and reflector centres (base at the chain's identity, tool = reflector 0), mask =
+/// the DH groups of `terms` plus base and reflectors, non-geometric candidates of `terms`.
+/// Throws as the IdentificationProblem constructor (and on a registration without reflectors).
+IdentificationProblem trackerProblem(const kinematics::RobotModel& nominal,
+                                     const RegistrationSummary& registration,
+                                     const MeasurementSet& train, const MeasurementSet& test,
+                                     TermSet terms, const ProblemOptions& options = {});
+
 /// Registers, builds the problem, solves. `test` (may be empty) is tracked per iteration.
 /// Throws std::invalid_argument on invalid options, unknown methods, or too few measurements
 /// (fewer than the free parameters).
