@@ -9,10 +9,10 @@
 #include "metrology/statistics.hpp"
 #include "metrology/surface.hpp"
 
+#include "bench/timing.hpp"
+
 #include <benchmark/benchmark.h>
 
-#include <chrono>
-#include <ctime>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -42,17 +42,6 @@ const mt::Surface& testMap() {
   return s;
 }
 
-double seconds(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b) {
-  return std::chrono::duration<double>(b - a).count();
-}
-
-// CPU time of this thread [s]: robust when other jobs share the two cores.
-double threadCpuSeconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
-
 // The floor: FFTW r2c + c2r of 2048 × 2048 through the plan's own buffers (no copies).
 void BM_FftwForwardInverse2048(benchmark::State& state) {
   mt::Fft2d fft(kN, kN, /*measure=*/true);
@@ -80,39 +69,45 @@ void BM_BandpassStatsPsd2048(benchmark::State& state) {
   // the timed passes show the steady state of a planned, reused pipeline.
   filter.apply(map, filtered);
   benchmark::DoNotOptimize(psd_engine.compute(filtered).psd_m2m.data());
-  double pipeline_s = 0.0;
-  double floor_s = 0.0;
-  double pipeline_cpu_s = 0.0;
-  double floor_cpu_s = 0.0;
-  for (auto _ : state) {
-    floor_fft.realBuffer() = map.height_m;
-    const auto t0 = std::chrono::steady_clock::now();
-    const double c0 = threadCpuSeconds();
-    floor_fft.executeForward();
-    floor_fft.executeInverse();
-    const auto t1 = std::chrono::steady_clock::now();
-    const double c1 = threadCpuSeconds();
-    filter.apply(map, filtered);
-    const mt::Statistics st = mt::statistics(filtered, aperture);
-    const mt::Psd1d psd = psd_engine.compute(filtered);
-    const auto t2 = std::chrono::steady_clock::now();
-    const double c2 = threadCpuSeconds();
-    benchmark::DoNotOptimize(st.rms_m);
-    benchmark::DoNotOptimize(psd.psd_m2m.data());
-    floor_s += seconds(t0, t1);
-    pipeline_s += seconds(t1, t2);
-    floor_cpu_s += c1 - c0;
-    pipeline_cpu_s += c2 - c1;
-    state.SetIterationTime(seconds(t1, t2));
-  }
-  const auto n = static_cast<double>(state.iterations());
-  state.counters["floor_ms"] = 1e3 * floor_s / n;
-  state.counters["ratio"] = pipeline_s / floor_s;
-  state.counters["cpu_ms"] = 1e3 * pipeline_cpu_s / n;
-  state.counters["floor_cpu_ms"] = 1e3 * floor_cpu_s / n;
-  state.counters["cpu_ratio"] = pipeline_cpu_s / floor_cpu_s;
+  smoothsim::bench::sideBySide(
+      state, [&] { floor_fft.realBuffer() = map.height_m; },
+      [&] {
+        floor_fft.executeForward();
+        floor_fft.executeInverse();
+        benchmark::DoNotOptimize(floor_fft.realBuffer().data());
+      },
+      [&] {
+        filter.apply(map, filtered);
+        const mt::Statistics st = mt::statistics(filtered, aperture);
+        const mt::Psd1d psd = psd_engine.compute(filtered);
+        benchmark::DoNotOptimize(st.rms_m);
+        benchmark::DoNotOptimize(psd.psd_m2m.data());
+      });
 }
 BENCHMARK(BM_BandpassStatsPsd2048)->Unit(benchmark::kMillisecond)->UseManualTime()->MinTime(2.0);
+
+// Metrology's FFT convolution alone (the band-pass: copy in, r2c, annulus mask, c2r, copy out)
+// against the raw r2c + c2r of the same size and flags (FFTW_MEASURE, plans made once), side by
+// side.
+void BM_BandpassVsFftw2048(benchmark::State& state) {
+  const mt::Surface& map = testMap();
+  mt::BandpassFilter filter(kN, kN, kDx, kDx, mt::BandpassOptions{}, /*measure_plan=*/true);
+  mt::Fft2d floor_fft(kN, kN, /*measure=*/true);
+  mt::Surface filtered;
+  filter.apply(map, filtered);  // warm-up (first touch of the buffers)
+  smoothsim::bench::sideBySide(
+      state, [&] { floor_fft.realBuffer() = map.height_m; },
+      [&] {
+        floor_fft.executeForward();
+        floor_fft.executeInverse();
+        benchmark::DoNotOptimize(floor_fft.realBuffer().data());
+      },
+      [&] {
+        filter.apply(map, filtered);
+        benchmark::DoNotOptimize(filtered.height_m.data());
+      });
+}
+BENCHMARK(BM_BandpassVsFftw2048)->Unit(benchmark::kMillisecond)->UseManualTime()->MinTime(2.0);
 
 // The pieces, for the profile of the pipeline.
 void BM_Bandpass2048(benchmark::State& state) {

@@ -8,7 +8,11 @@
 //    leaves (normal 0.3 mm + gradient, lateral 0.2 mm, tilt ≈ 1 mrad rms) — target < 10 s;
 //  - engine B vs engine A side by side on the same mid-size case (Φ60 part, 0.25 mm grid,
 //    Φ20 pad, 2 passes, path errors with tilt) — target B ≥ 20× faster; BM_MidSizeSideBySide
-//    runs both in one iteration and reports the ratio.
+//    runs both in one iteration and reports the ratio;
+//  - removal's FFT convolution against raw FFTW: the plate filter h_u = T ⊛ h of engine B (copy
+//    in, r2c, transfer multiply, c2r, copy out on the Exp I canvas, once per slice) against r2c +
+//    c2r of the same size and flags with plans made once, side by side. (The slice-box
+//    convolutions of engine B are internal to engine_fft.cpp; they run on the same Fft2d.)
 
 #include <benchmark/benchmark.h>
 
@@ -16,6 +20,9 @@
 #include <cmath>
 #include <vector>
 
+#include "bench/timing.hpp"
+#include "metrology/fft.hpp"
+#include "removal/engine_common.hpp"
 #include "removal/initial_surface.hpp"
 #include "removal/planar_raster.hpp"
 #include "removal/simulate.hpp"
@@ -176,6 +183,36 @@ void BM_MidSizeSideBySide(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_MidSizeSideBySide)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+
+/// Arg: FFTW_MEASURE (0 = FFTW_ESTIMATE, the engine's default, 1 = MEASURE) for both sides.
+void BM_PlateFilterVsFftw(benchmark::State& state) {
+  const Case c = experimentIGroup();
+  const bool measure = state.range(0) != 0;
+  // The canvas of runPasses: reach = pad radius + orbit + one rim pixel.
+  const double reach = c.options.tool.padRadius() + c.options.tool.orbit_radius_m + c.part.dx_m;
+  const detail::Canvas canvas = detail::makeCanvas(c.part, reach);
+  const detail::Grid h = detail::embed(c.part, canvas);
+  detail::PlateFilter filter(c.options.tool, canvas, measure);
+  metrology::Fft2d floor_fft(canvas.ny, canvas.nx, measure);
+  detail::Grid h_u;
+  long ffts = 0;
+  filter.unfollowed(h, h_u, &ffts);  // warm-up (first touch of the buffers)
+  smoothsim::bench::sideBySide(
+      state, [&] { floor_fft.realBuffer() = h; },
+      [&] {
+        floor_fft.executeForward();
+        floor_fft.executeInverse();
+        benchmark::DoNotOptimize(floor_fft.realBuffer().data());
+      },
+      [&] {
+        filter.unfollowed(h, h_u, &ffts);
+        benchmark::DoNotOptimize(h_u.data());
+      });
+  state.counters["canvas_px"] = static_cast<double>(canvas.nx * canvas.ny);
+  state.SetLabel(measure ? "FFTW_MEASURE" : "FFTW_ESTIMATE");
+}
+BENCHMARK(BM_PlateFilterVsFftw)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseManualTime()
+    ->MinTime(1.0);
 
 }  // namespace
 

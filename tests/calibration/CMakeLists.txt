@@ -4,3 +4,13 @@ smoothsim_test(NAME calibration_test
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/io/CMakeLists.txt)
   add_subdirectory(io)
 endif()
+
+# Our identifiers against Ceres Solver on the same problem (bench/ceres_identification.hpp).
+find_package(Ceres QUIET)
+if(Ceres_FOUND)
+  smoothsim_test(NAME calibration_ceres_test
+    SOURCES ceres_agreement_test.cpp
+    DEPS smoothsim::calibration smoothsim::kinematics Ceres::ceres)
+else()
+  message(STATUS "Ceres Solver not found (Debian libceres-dev): calibration_ceres_test not built")
+endif()
