@@ -229,9 +229,11 @@ Surface readZygoDatx(const std::filesystem::path& path) {
   };
   const double dx = lateral("X Converter");
   const double dy = lateral("Y Converter");
-  if (!std::isfinite(dx) || !std::isfinite(dy) || dx <= 0.0 || dy <= 0.0) {
-    fail(path, fmt::format("{}: lateral resolution dx {} m, dy {} m (must be > 0; X/Y Converter "
-                           "or Lateral Resolution attribute)", *surface_path, dx, dy));
+  if (!(dx > 0.0) || !(dy > 0.0) || !std::isfinite(dx * static_cast<double>(nx)) ||
+      !std::isfinite(dy * static_cast<double>(ny))) {
+    fail(path, fmt::format("{}: lateral resolution dx {} m, dy {} m (must be > 0 with a finite "
+                           "extent; X/Y Converter or Lateral Resolution attribute)", *surface_path,
+                           dx, dy));
   }
 
   const std::optional<double> no_data = detail::readDoubleAttribute(dset.get(), "No Data");
@@ -243,6 +245,10 @@ Surface readZygoDatx(const std::filesystem::path& path) {
       const bool ok = std::isfinite(v) && !(no_data && v == *no_data);
       s.valid(iy, ix) = ok;
       s.height_m(iy, ix) = ok ? v * scale_m : 0.0;
+      if (!std::isfinite(s.height_m(iy, ix))) {
+        fail(path, fmt::format("{}: height {} {} at row {}, column {} is out of range in m",
+                               *surface_path, v, unit, iy, ix));
+      }
     }
   }
   return s;
