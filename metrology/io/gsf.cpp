@@ -128,6 +128,12 @@ Surface readGsf(const std::filesystem::path& path) {
   s.dy_m = y_real / static_cast<double>(ny);
   s.x0_m = optionalNumber(path, header, "XOffset", 0.0) + 0.5 * s.dx_m;
   s.y0_m = optionalNumber(path, header, "YOffset", 0.0) + 0.5 * s.dy_m;
+  if (!(s.dx_m > 0.0) || !(s.dy_m > 0.0) || !std::isfinite(s.x0_m + x_real) ||
+      !std::isfinite(s.y0_m + y_real)) {
+    fail(path, fmt::format("malformed GSF header: XReal {}, YReal {}, XOffset and YOffset give "
+                           "pixels of {} × {} m or an extent beyond the double range", x_real,
+                           y_real, s.dx_m, s.dy_m));
+  }
   s.height_m.resize(ny, nx);
   s.valid.resize(ny, nx);
   const std::uint8_t* p = bytes.data() + data_offset;
