@@ -160,10 +160,11 @@ Summary solveGaMsaa(const GaMsaaOptions& o, const IdentificationProblem& problem
     genes[i] = uniformPoint(rng, n);
     fit[i] = t.cost(box.toX(genes[i]));
   }
-  auto tournament = [&]() -> const Eigen::VectorXd& {
-    std::size_t winner = rng.index(pop);
+  // rng is a structured binding: clang 14 cannot capture those implicitly (C++20 P1091).
+  auto tournament = [&, &random = rng]() -> const Eigen::VectorXd& {
+    std::size_t winner = random.index(pop);
     for (int k = 1; k < o.tournament_size; ++k) {
-      const std::size_t c = rng.index(pop);
+      const std::size_t c = random.index(pop);
       if (fit[c] < fit[winner]) winner = c;
     }
     return genes[winner];
