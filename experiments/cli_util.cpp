@@ -5,10 +5,12 @@
 #include <ctime>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <stdexcept>
 
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
 namespace smoothsim::cli {
@@ -75,6 +77,41 @@ std::vector<std::string> experimentConfigFiles(const std::string& which, const s
     throw std::invalid_argument("experiment '" + which + "': expected I, II, III or all");
   }
   return files;
+}
+
+void addForceFlag(CLI::App* cmd, bool& force) {
+  cmd->add_flag("--force", force,
+                "Write into an existing non-empty output directory (or over an existing output "
+                "file): files of the same name are replaced, others are kept");
+}
+
+void prepareOutputDirectory(const std::string& dir, bool force) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status status = fs::status(dir, ec);
+  if (fs::exists(status)) {
+    if (!fs::is_directory(status)) {
+      throw UsageError(fmt::format("{} exists and is not a directory", dir));
+    }
+    if (!force && !fs::is_empty(dir, ec)) {
+      throw UsageError(fmt::format("{} exists and is not empty; pass --force to overwrite", dir));
+    }
+  }
+  fs::create_directories(dir, ec);
+  if (ec) {
+    throw std::runtime_error(
+        fmt::format("{}: cannot create the directory ({})", dir, ec.message()));
+  }
+}
+
+void checkOutputFile(const std::string& file, bool force) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status status = fs::status(file, ec);
+  if (fs::is_directory(status)) throw UsageError(fmt::format("{} is a directory", file));
+  if (fs::exists(status) && !force) {
+    throw UsageError(fmt::format("{} exists; pass --force to overwrite", file));
+  }
 }
 
 }  // namespace smoothsim::cli

@@ -1,15 +1,56 @@
 #pragma once
-// Small helpers shared by the subcommands: parsing comma lists, printing JSON and tables.
-// Only the CLI uses these; the core never prints.
+// Small helpers shared by the subcommands: parsing comma lists, printing JSON and tables, exit
+// codes and output-directory checks. Only the CLI uses these; the core never prints.
 
 #include <nlohmann/json.hpp>
 
 #include <functional>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
 
+namespace CLI {
+class App;
+}
+
 namespace smoothsim::cli {
+
+/// Exit codes of every subcommand (README "Exit codes"); main() maps the exceptions onto them.
+enum ExitCode : int {
+  kExitOk = 0,
+  kExitError = 1,   ///< bad input or I/O: missing/unreadable/malformed file, NaN, out-of-range
+                    ///< value, unknown config key, cannot write (std::exception)
+  kExitUsage = 2,   ///< the command line: unknown or missing option, an option value that does
+                    ///< not parse or fails its check, an existing output without --force
+  kExitFailed = 3,  ///< the command ran and its outcome is negative (ik: no solution within the
+                    ///< limits; check: a metric moved beyond the tolerance)
+};
+
+/// A command-line mistake found by a command (exit kExitUsage), e.g. an existing output.
+class UsageError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+/// A negative outcome that is a result, not an error (exit kExitFailed).
+class OutcomeFailure : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Adds `--force` to `cmd` (overwrite an existing output directory or file).
+void addForceFlag(CLI::App* cmd, bool& force);
+
+/// Makes `dir` ready for a command's outputs, before any work: creates it (with parents) when
+/// missing; throws UsageError "<dir> exists and is not empty; pass --force to overwrite" when it
+/// holds anything and `force` is false, or "<dir> exists and is not a directory". With `force`,
+/// files of the same name are replaced (atomically, io::AtomicFile); other files are kept.
+void prepareOutputDirectory(const std::string& dir, bool force);
+
+/// The same for a single output file: UsageError "<file> exists; pass --force to overwrite" when
+/// it exists and `force` is false ("… is a directory" always).
+void checkOutputFile(const std::string& file, bool force);
 
 /// Parses "v1,v2,...,vn" into doubles. Throws std::invalid_argument naming `option` when a cell is
 /// not a finite number or when the count differs from `expected_count` (if >= 0).

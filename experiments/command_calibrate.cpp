@@ -38,6 +38,7 @@ struct CalibrateArgs {
   double huber_mm = 0.0;
   std::string out;
   bool json_output = false;
+  bool force = false;
   int cv = 0;
   std::uint64_t seed = 1;
   int max_iterations = 0;
@@ -76,6 +77,7 @@ void printIdentifiability(const cal::IdentifiabilityReport& id, std::size_t free
 }
 
 void run(const CalibrateArgs& a) {
+  if (!a.out.empty()) checkOutputFile(a.out, a.force);
   const kinematics::RobotModel nominal = kinematics::robotByName(a.robot);
   const std::vector<cal::io::DataFile> files = cal::io::readDataCsvs(a.data);
   const cal::MeasurementSet all = cal::io::concatenate(files);
@@ -232,7 +234,9 @@ void addCalibrateCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--huber-mm", args->huber_mm, "Huber threshold [mm] for a robust fit (IRLS); 0 = least squares")
       ->capture_default_str();
-  cmd->add_option("--out", args->out, "Write the identified model to this JSON file");
+  cmd->add_option("--out", args->out,
+                  "Write the identified model to this JSON file (must be new, or --force)");
+  addForceFlag(cmd, args->force);
   cmd->add_flag("--json", args->json_output, "Print one JSON object instead of text");
   cmd->add_option("--cv", args->cv, "K-fold cross-validation over poses (K >= 2): prints held-out RMSE");
   cmd->add_option("--seed", args->seed, "Seed of the fold shuffle and the stochastic identifiers")

@@ -62,7 +62,7 @@ void checkCommand(const CheckArgs& a) {
     }
   }
   if (!deviations.empty()) {
-    throw std::runtime_error(fmt::format("check failed: {} metric(s) moved beyond rtol {}",
+    throw OutcomeFailure(fmt::format("check failed: {} metric(s) moved beyond rtol {}",
                                          deviations.size(), a.rtol));
   }
 }

@@ -8,8 +8,8 @@
 #include "calibration/tracker_model.hpp"
 #include "experiments/cli_util.hpp"
 #include "experiments/commands.hpp"
+#include "metrology/io/atomic_file.hpp"
 
-#include <fstream>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -28,9 +28,11 @@ struct EvaluateArgs {
   std::vector<std::string> data;
   std::string out;
   bool json_output = false;
+  bool force = false;
 };
 
 void run(const EvaluateArgs& a) {
+  if (!a.out.empty()) checkOutputFile(a.out, a.force);
   const cal::io::ModelFile model = cal::io::readModelFile(a.model);
   const std::vector<cal::io::DataFile> files = cal::io::readDataCsvs(a.data);
   const int reflectors = static_cast<int>(model.model.flange_p_smr_m.size());
@@ -56,10 +58,7 @@ void run(const EvaluateArgs& a) {
   }
   const cal::ErrorMetrics e = cal::errorMetrics(errors);
   if (!a.out.empty()) {
-    std::ofstream file(a.out);
-    if (!file) throw std::runtime_error(fmt::format("{}: cannot open for writing", a.out));
-    file << csv;
-    if (!file) throw std::runtime_error(fmt::format("{}: write error", a.out));
+    smoothsim::io::writeTextAtomically(a.out, csv);
   }
   if (a.json_output) {
     printJson({{"model", a.model}, {"data", a.data}, {"terms", model.term_set}, {"n", errors.size()},
@@ -82,7 +81,10 @@ void addEvaluateCommand(CLI::App& app) {
       "rmse_mm, mean_mm, max_mm, n (errors are ‖predicted − measured‖ reflector centres).");
   cmd->add_option("--model", args->model, "Identified model file (JSON)")->required();
   cmd->add_option("--data", args->data, "Data set CSV; repeat for several reflectors (as calibrate)")->required();
-  cmd->add_option("--out", args->out, "Write per-pose errors as CSV (file,line,smr,error_mm,dx_mm,dy_mm,dz_mm)");
+  cmd->add_option("--out", args->out,
+                  "Write per-pose errors as CSV (file,line,smr,error_mm,dx_mm,dy_mm,dz_mm; must "
+                  "be new, or --force)");
+  addForceFlag(cmd, args->force);
   cmd->add_flag("--json", args->json_output, "Print one JSON object instead of text");
   cmd->callback([args] { run(*args); });
 }

@@ -6,6 +6,7 @@
 #include "calibration/scenario.hpp"
 #include "experiments/cli_util.hpp"
 #include "experiments/commands.hpp"
+#include "metrology/io/atomic_file.hpp"
 #include "metrology/io/plot.hpp"
 #include "smoothsim/git_revision.hpp"
 
@@ -15,7 +16,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <stdexcept>
 #include <string>
@@ -48,20 +48,24 @@ struct Settings {
   std::string scenario = "paper_tx200";
   std::string out;
   bool json = false;
+  bool force = false;
 };
 
 // ---- small HDF5 writer (C API) ---------------------------------------------------------------
 class H5Writer {
  public:
-  explicit H5Writer(const fs::path& path) : path_(path) {
-    file_ = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  // Writes a temporary beside `path` (io::AtomicFile); commit() publishes it under `path`.
+  explicit H5Writer(const fs::path& path) : out_(path), path_(path) {
+    file_ = H5Fcreate(out_.path().c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
     if (file_ < 0) throw std::runtime_error(fmt::format("{}: cannot create HDF5 file", path.string()));
   }
   H5Writer(const H5Writer&) = delete;
   H5Writer& operator=(const H5Writer&) = delete;
-  ~H5Writer() {
-    for (auto it = groups_.rbegin(); it != groups_.rend(); ++it) H5Gclose(it->second);
-    if (file_ >= 0) H5Fclose(file_);
+  ~H5Writer() { close(); }
+  // Closes the file and renames it onto its final name (without it the temporary is removed).
+  void commit() {
+    close();
+    out_.commit();
   }
   // Creates (once) and returns the group at an absolute path like "/methods/CILM".
   hid_t group(const std::string& name) {
@@ -120,6 +124,13 @@ class H5Writer {
       throw std::runtime_error(fmt::format("{}: HDF5 write of '{}' failed", path_.string(), what));
     }
   }
+  void close() {
+    for (auto it = groups_.rbegin(); it != groups_.rend(); ++it) H5Gclose(it->second);
+    groups_.clear();
+    if (file_ >= 0) H5Fclose(file_);
+    file_ = -1;
+  }
+  smoothsim::io::AtomicFile out_;
   fs::path path_;
   hid_t file_ = -1;
   std::map<std::string, hid_t> groups_;
@@ -320,9 +331,11 @@ void writeH5(const fs::path& path, const Settings& st, const cal::PaperScenario&
     h5.dataset(g, "test_point_errors_mm", points, r.cases.size(), n_test);
     h5.dataset(g, "test_rmse_mm", rmse, r.cases.size());
   }
+  h5.commit();
 }
 
 void run(const Settings& st) {
+  if (!st.out.empty()) prepareOutputDirectory(st.out, st.force);
   const auto t0 = std::chrono::steady_clock::now();
   cal::ScenarioOptions so;
   so.name = st.scenario;
@@ -413,14 +426,7 @@ void run(const Settings& st) {
 
   if (!st.out.empty()) {
     const fs::path dir(st.out);
-    std::error_code ec;
-    fs::create_directories(dir, ec);
-    if (ec) throw std::runtime_error(fmt::format("{}: cannot create directory ({})", st.out, ec.message()));
-    {
-      std::ofstream f(dir / "calibration.json");
-      if (!f) throw std::runtime_error(fmt::format("{}: cannot write", (dir / "calibration.json").string()));
-      f << doc.dump(2) << "\n";
-    }
+    smoothsim::io::writeTextAtomically(dir / "calibration.json", doc.dump(2) + "\n");
     writeH5(dir / "calibration.h5", st, scenario, r, reference);
     writeFigures(dir, r);
     std::fprintf(stderr, "[calibration] wrote %s/{calibration.json, calibration.h5, *.png}\n",
@@ -496,7 +502,9 @@ void addExperimentCalibrationCommand(CLI::App& experiment) {
                   "Seed of the simulated robot errors, poses and tracker noise");
   cmd->add_option("--scenario", settings->scenario, "Simulated scenario: paper_tx200 or geometric_only")
       ->check(CLI::IsMember({"paper_tx200", "geometric_only"}));
-  cmd->add_option("--out", settings->out, "Output directory for calibration.json/.h5 and PNGs");
+  cmd->add_option("--out", settings->out,
+                  "Output directory for calibration.json/.h5 and PNGs (new or empty, or --force)");
+  addForceFlag(cmd, settings->force);
   cmd->add_flag("--json", settings->json, "Print one JSON object (units in key names) instead of the table");
   cmd->callback([settings] { run(*settings); });
 }

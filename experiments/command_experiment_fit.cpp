@@ -16,6 +16,7 @@
 #include "experiments/cli_util.hpp"
 #include "experiments/commands.hpp"
 #include "experiments/fit.hpp"
+#include "metrology/io/atomic_file.hpp"
 #include "smoothsim/git_revision.hpp"
 
 namespace smoothsim::cli {
@@ -39,18 +40,6 @@ std::string readFile(const std::string& path) {
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
-}
-
-/// Writes `text` to `path` through a temporary file in the same directory and a rename.
-void replaceFile(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".fit-tmp";
-  {
-    std::ofstream out(tmp);
-    if (!out) throw std::runtime_error("cannot write " + tmp);
-    out << text;
-    if (!out.flush()) throw std::runtime_error("cannot write " + tmp);
-  }
-  std::filesystem::rename(tmp, path);
 }
 
 nlohmann::json fitJson(const FitResult& f, const std::string& file, bool written) {
@@ -96,8 +85,9 @@ void fitCommand(const FitArgs& a) {
     const FitResult fit = fitBaseline(configs[i], run, options, progress);
     clearProgress(progress);
     if (write) {
-      replaceFile(files[i], configTextWithFit(readFile(files[i]), fit, utcNow("%Y-%m-%d"),
-                                              smoothsim::kGitRevision));
+      smoothsim::io::writeTextAtomically(files[i], configTextWithFit(readFile(files[i]), fit,
+                                                          utcNow("%Y-%m-%d"),
+                                                          smoothsim::kGitRevision));
     }
     all.push_back(fitJson(fit, files[i], write));
     if (!a.json) {

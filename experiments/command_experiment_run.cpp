@@ -3,7 +3,6 @@
 
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -16,6 +15,7 @@
 #include "experiments/pipeline.hpp"
 #include "experiments/report.hpp"
 #include "experiments/summary.hpp"
+#include "metrology/io/atomic_file.hpp"
 
 namespace smoothsim::cli {
 namespace {
@@ -28,6 +28,7 @@ struct RunArgs {
   bool quick = false;
   bool quiet = false;
   bool json = false;
+  bool force = false;
   long long seed = -1;
 };
 
@@ -41,17 +42,13 @@ void runCommand(const RunArgs& a) {
 
   std::vector<ExperimentConfig> configs;
   for (const std::string& f : files) configs.push_back(loadExperimentConfig(f));  // fail early
+  prepareOutputDirectory(a.out_dir, a.force);
   std::vector<ExperimentResult> results;
   for (const ExperimentConfig& c : configs) results.push_back(runExperiment(c, run, progress));
 
-  std::filesystem::create_directories(a.out_dir);
   const nlohmann::json summary = summaryJson(results, a.quick);
   const std::string summary_path = a.out_dir + "/summary.json";
-  {
-    std::ofstream out(summary_path);
-    if (!out) throw std::runtime_error("cannot write " + summary_path);
-    out << summary.dump(2) << "\n";
-  }
+  smoothsim::io::writeTextAtomically(summary_path, summary.dump(2) + "\n");
   if (progress) progress("writing experiments.h5 and the report");
   const std::string h5_path = a.out_dir + "/experiments.h5";
   writeExperimentsH5(results, summary, h5_path);
@@ -79,7 +76,9 @@ void addExperimentRunCommand(CLI::App& experiment) {
       "-> removal (engine B) -> metrology (piston/tilt removed, 1-10 mm FFT band-pass, "
       "aperture). Writes DIR/summary.json, DIR/experiments.h5 and DIR/report/index.html and prints our values beside the paper's.");
   cmd->add_option("experiment", args->which, "I, II, III or all (default all)");
-  cmd->add_option("--out", args->out_dir, "Output directory (default out/experiments)");
+  cmd->add_option("--out", args->out_dir,
+                  "Output directory (default out/experiments; must be new or empty, or --force)");
+  addForceFlag(cmd, args->force);
   cmd->add_option("--configs", args->config_dir,
                   "Directory with exp1.toml, exp2.toml, exp3.toml (default experiments/configs)");
   cmd->add_option("--config", args->configs,

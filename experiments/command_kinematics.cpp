@@ -208,7 +208,7 @@ void runIk(const IkSettings& s) {
     }
   }
   if (!r.ok()) {
-    throw std::runtime_error(fmt::format("ik: {}: {}", statusName(r.status), r.message));
+    throw OutcomeFailure(fmt::format("ik: {}: {}", statusName(r.status), r.message));
   }
 }
 

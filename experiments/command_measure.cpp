@@ -44,8 +44,19 @@ struct MeasureSettings {
   std::string csv_xy_unit = "m";
   std::string csv_z_unit = "m";
   bool json = false;
+  bool force = false;
   std::string out;
 };
+
+/// The files `measure --out DIR` writes: <stem>_map.png, _psd.csv, _psd.png, _surface.h5.
+std::vector<fs::path> outputFiles(const MeasureSettings& s) {
+  const std::string stem = fs::path(s.file).stem().string();
+  std::vector<fs::path> files;
+  for (const char* suffix : {"_map.png", "_psd.csv", "_psd.png", "_surface.h5"}) {
+    files.push_back(fs::path(s.out) / (stem + suffix));
+  }
+  return files;
+}
 
 mt::EvaluateOptions evaluateOptions(const MeasureSettings& s, bool want_psd) {
   mt::EvaluateOptions o;
@@ -173,6 +184,11 @@ void printTable(const MeasureSettings& s, const mio::SurfaceFormat format, const
 }
 
 void runMeasure(const MeasureSettings& s) {
+  // --out DIR collects the files of several measured surfaces: only this file's own outputs
+  // must be new (or --force).
+  if (!s.out.empty()) {
+    for (const fs::path& f : outputFiles(s)) checkOutputFile(f.string(), s.force);
+  }
   const mio::SurfaceFormat format = mio::formatFromExtension(s.file);
   const mio::XyzOptions xyz{mio::parseLengthUnit(s.csv_xy_unit, "--csv-xy-unit"),
                             mio::parseLengthUnit(s.csv_z_unit, "--csv-z-unit")};
@@ -261,7 +277,9 @@ void addMeasureCommand(CLI::App& app) {
                 "Print one JSON object (SI units in the key names: pv_m, rms_m, band_m, ...)");
   cmd->add_option("--out", settings->out,
                   "Directory for <stem>_map.png, <stem>_psd.png, <stem>_psd.csv (cycles/mm, "
-                  "nm²·mm) and <stem>_surface.h5 (created if missing)");
+                  "nm²·mm) and <stem>_surface.h5 (created if missing; the four files must be "
+                  "new, or --force)");
+  addForceFlag(cmd, settings->force);
   cmd->callback([settings] { runMeasure(*settings); });
 }
 

@@ -19,6 +19,7 @@
 #include "experiments/cli_util.hpp"
 #include "experiments/commands.hpp"
 #include "experiments/simulate_config.hpp"
+#include "metrology/io/atomic_file.hpp"
 #include "metrology/io/surface_io.hpp"
 #include "metrology/statistics.hpp"
 #include "removal/simulate.hpp"
@@ -130,10 +131,12 @@ struct SimulateSettings {
   std::string config;
   std::string out;
   bool json = false;
+  bool force = false;
 };
 
 void runSimulate(const SimulateSettings& s) {
   const SimulateConfig c = parseSimulateConfig(s.config);
+  if (!s.out.empty()) prepareOutputDirectory(s.out, s.force);
   const metrology::Surface initial = removal::makeInitialSurface(c.surface);
   const toolpath::Path path = removal::planarRaster(c.raster());
   std::vector<toolpath::PathError> errors(path.points.size(), c.errors);
@@ -143,7 +146,6 @@ void runSimulate(const SimulateSettings& s) {
   const removal::SimulationResult r = removal::simulate(c.options, initial, path, errors);
   const json j = summaryJson(c, s.config, initial, r);
   if (!s.out.empty()) {
-    fs::create_directories(s.out);
     const std::string date = utcNow();
     namespace mio = metrology::io;
     mio::writeSurfaceH5(initial, fs::path(s.out) / "initial_surface.h5",
@@ -164,13 +166,7 @@ void runSimulate(const SimulateSettings& s) {
                                        snap.pass, s.config),
                            smoothsim::kGitRevision, date});
     }
-    std::FILE* f = std::fopen((fs::path(s.out) / "summary.json").c_str(), "w");
-    if (!f) throw std::runtime_error((fs::path(s.out) / "summary.json").string() + ": cannot write");
-    const std::string text = j.dump(2) + "\n";
-    const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
-    if (std::fclose(f) != 0 || !ok) {
-      throw std::runtime_error((fs::path(s.out) / "summary.json").string() + ": write failed");
-    }
+    smoothsim::io::writeTextAtomically(fs::path(s.out) / "summary.json", j.dump(2) + "\n");
   }
   if (s.json) {
     printJson(j);
@@ -203,10 +199,10 @@ void addSimulateCommand(CLI::App& app) {
       "[errors], [engine]; see experiments/configs/simulate_example.toml. Prints a summary "
       "(--json: one JSON object, units in the keys); --out DIR writes initial_surface.h5, "
       "final_surface.h5, removal.h5, surface_passNNN.h5 snapshots and summary.json.");
-  cmd->add_option("--config", settings->config, "TOML configuration file")
-      ->required()
-      ->check(CLI::ExistingFile);
-  cmd->add_option("--out", settings->out, "Output directory (created if missing)");
+  cmd->add_option("--config", settings->config, "TOML configuration file")->required();
+  cmd->add_option("--out", settings->out,
+                  "Output directory (created if missing; must be empty, or --force)");
+  addForceFlag(cmd, settings->force);
   cmd->add_flag("--json", settings->json, "Print the summary as one JSON object");
   cmd->callback([settings] { runSimulate(*settings); });
 }

@@ -37,6 +37,7 @@
 #include "experiments/cli_util.hpp"
 #include "experiments/commands.hpp"
 #include "kinematics/forward_kinematics.hpp"
+#include "metrology/io/atomic_file.hpp"
 #include "metrology/io/plot.hpp"
 #include "smoothsim/git_revision.hpp"
 #include "toolpath/asphere.hpp"
@@ -68,6 +69,7 @@ struct Args {
   std::vector<std::string> groups;  // empty: the paper's groups of the experiment
   std::string out_dir;
   bool json_output = false;
+  bool force = false;
   bool convex = false;
   double pitch_mm = 5.0, step_mm = 1.0, feed_mm_per_s = 20.0, overrun_mm = 20.0;
   double scan_angle_deg = 0.0, pass_rotation_deg = 0.0;
@@ -223,9 +225,11 @@ std::vector<double> columnsOf(const std::vector<tp::ExecutedPoint>& points,
   return out;
 }
 
-void writeH5(const fs::path& file, const tp::Path& path, const std::vector<GroupRun>& runs,
-             const json& settings) {
-  H5 f(H5Fcreate(file.string().c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
+/// Writes the HDF5 file at `create` (the temporary of io::writeAtomically); `file` is the final
+/// name, used in the messages.
+void writeH5(const fs::path& create, const fs::path& file, const tp::Path& path,
+             const std::vector<GroupRun>& runs, const json& settings) {
+  H5 f(H5Fcreate(create.string().c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
   if (f.get() < 0) throw std::runtime_error(fmt::format("{}: cannot create HDF5 file", file.string()));
   writeStringAttribute(f.get(), "format", "smoothsim toolpath 1", file);
   writeStringAttribute(f.get(), "git_revision", kGitRevision, file);
@@ -473,9 +477,11 @@ void writeErrorMap(const fs::path& file, const tp::Path& path, const std::vector
   cv::line(image, {margin, height - 20}, {margin + bar_len, height - 20}, cv::Scalar(0, 0, 0), 2);
   cv::putText(image, "20 mm", {margin + bar_len + 8, height - 15}, cv::FONT_HERSHEY_SIMPLEX, 0.45,
               cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
-  if (!cv::imwrite(file.string(), image)) {
-    throw std::runtime_error(fmt::format("{}: cannot write PNG", file.string()));
-  }
+  smoothsim::io::writeAtomically(file, [&](const fs::path& tmp) {  // tmp ends in .png, like file
+    if (!cv::imwrite(tmp.string(), image)) {
+      throw std::runtime_error(fmt::format("{}: cannot write PNG", file.string()));
+    }
+  });
 }
 
 // Fig 9: e_n and |e_t| maps of every group (the paper's), plus the tool-axis tilt |δθ| (it drives
@@ -551,6 +557,7 @@ std::vector<std::string> defaultGroups(const std::string& experiment) {
 }
 
 void run(const Args& a) {
+  if (!a.out_dir.empty()) prepareOutputDirectory(a.out_dir, a.force);
   const std::string& experiment = a.experiment;  // I, II or III (checked by CLI11)
   tp::Asphere part = tp::experimentAsphere(experiment);
   if (a.convex) part.sense = tp::SurfaceSense::kConvex;
@@ -693,11 +700,10 @@ void run(const Args& a) {
 
   if (!a.out_dir.empty()) {
     const fs::path dir(a.out_dir);
-    std::error_code ec;
-    fs::create_directories(dir, ec);
-    if (ec) throw std::runtime_error(fmt::format("{}: cannot create directory ({})", a.out_dir, ec.message()));
     const kin::Pose world_T_part = tp::worldTPart(controller, placement);
-    writeH5(dir / "toolpath.h5", path, runs, settings);
+    smoothsim::io::writeAtomically(dir / "toolpath.h5", [&](const fs::path& tmp) {
+      writeH5(tmp, dir / "toolpath.h5", path, runs, settings);
+    });
     writeFig7(dir, path, runs, world_T_part, a.exaggeration, experiment);
     writeFig8(dir, path, runs, world_T_part, experiment);
     json files = {"toolpath.h5", "fig7_path_top.png", "fig7_path_profile.png",
@@ -707,12 +713,7 @@ void run(const Args& a) {
     result["files"] = files;
     result["fig7_exaggeration"] = a.exaggeration;
     const fs::path json_file = dir / "toolpath.json";
-    std::FILE* out = std::fopen(json_file.string().c_str(), "w");
-    if (out == nullptr) throw std::runtime_error(fmt::format("{}: cannot write", json_file.string()));
-    const std::string text = result.dump(2) + "\n";
-    const bool ok = std::fwrite(text.data(), 1, text.size(), out) == text.size();
-    std::fclose(out);
-    if (!ok) throw std::runtime_error(fmt::format("{}: write failed", json_file.string()));
+    smoothsim::io::writeTextAtomically(json_file, result.dump(2) + "\n");
   }
 
   if (a.json_output) {
@@ -756,7 +757,9 @@ void addToolpathCommand(CLI::App& parent) {
                   "m2 (IPSO), m3 (GA-MSAA), m4 (EKF-QIBAS), m5 (CILM), truth (compensation with "
                   "the true geometric model). Default: the paper's groups (I: bc m1 m3 m5; II, "
                   "III: bc m5)");
-  cmd->add_option("--out", args->out_dir, "Output directory (created); no files without it");
+  cmd->add_option("--out", args->out_dir,
+                  "Output directory (created; must be empty, or --force); no files without it");
+  addForceFlag(cmd, args->force);
   cmd->add_flag("--json", args->json_output, "Print one JSON object (units in the key names)");
   cmd->add_flag("--convex", args->convex, "Convex part (z = -sag); default concave (z = +sag)");
   cmd->add_option("--pitch_mm", args->pitch_mm, "Raster line pitch [mm]")->capture_default_str();

@@ -1,5 +1,6 @@
 // smoothsim: the command line of the robotic optical smoothing simulator.
-// Errors: every failure is one line on stderr ("smoothsim: error: ...") and a non-zero exit.
+// Errors: every failure is one line on stderr ("smoothsim: error: ...") and a non-zero exit
+// code (experiments/cli_util.hpp ExitCode, README "Exit codes").
 
 #include <cstdio>
 #include <exception>
@@ -7,8 +8,25 @@
 
 #include <fmt/format.h>
 
+#include "experiments/cli_util.hpp"
 #include "experiments/commands.hpp"
+#include "metrology/io/atomic_file.hpp"
 #include "smoothsim/git_revision.hpp"
+
+namespace {
+
+/// `what` on one line: line breaks (a library message, a multi-line validator) become "; ".
+std::string oneLine(std::string what) {
+  for (std::size_t i = what.find_first_of("\r\n"); i != std::string::npos;
+       i = what.find_first_of("\r\n", i)) {
+    const std::size_t end = what.find_first_not_of("\r\n", i);
+    what.replace(i, (end == std::string::npos ? what.size() : end) - i,
+                 end == std::string::npos ? "" : "; ");
+  }
+  return what;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -45,15 +63,26 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
+  // Exit codes: README "Exit codes", smoothsim::cli::ExitCode. One line on stderr for every error.
+  namespace cli = smoothsim::cli;
     return app.exit(e);
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "smoothsim: error: %s (see --help)\n", e.what());
-    return e.get_exit_code() != 0 ? e.get_exit_code() : 2;
+    std::fprintf(stderr, "smoothsim: error: %s (see --help)\n", oneLine(e.what()).c_str());
+    return cli::kExitUsage;
+  } catch (const cli::UsageError& e) {
+    std::fprintf(stderr, "smoothsim: error: %s\n", oneLine(e.what()).c_str());
+    return cli::kExitUsage;
+  } catch (const cli::OutcomeFailure& e) {
+    std::fprintf(stderr, "smoothsim: %s\n", oneLine(e.what()).c_str());
+    return cli::kExitFailed;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "smoothsim: error: %s\n", e.what());
-    return 1;
+    std::fprintf(stderr, "smoothsim: error: %s\n", oneLine(e.what()).c_str());
+    return cli::kExitError;
+  } catch (...) {
+    std::fprintf(stderr, "smoothsim: error: unknown exception\n");
+    return cli::kExitError;
   }
-  return 0;
+  return cli::kExitOk;
 }

@@ -13,6 +13,7 @@
 
 #include <fmt/format.h>
 
+#include "metrology/io/atomic_file.hpp"
 #include "metrology/io/map_png.hpp"
 #include "metrology/io/plot.hpp"
 #include "smoothsim/git_revision.hpp"
@@ -28,15 +29,18 @@ using nlohmann::json;
 /// A file being written: groups created on demand, datasets and attributes; closes everything.
 class H5File {
  public:
-  explicit H5File(const fs::path& path) : path_(path) {
-    file_ = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  /// Writes a temporary beside `path` (io::AtomicFile); commit() publishes it under `path`.
+  explicit H5File(const fs::path& path) : out_(path), path_(path) {
+    file_ = H5Fcreate(out_.path().c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
     if (file_ < 0) throw std::runtime_error(path.string() + ": cannot create HDF5 file");
   }
   H5File(const H5File&) = delete;
   H5File& operator=(const H5File&) = delete;
-  ~H5File() {
-    for (auto it = groups_.rbegin(); it != groups_.rend(); ++it) H5Gclose(it->second);
-    H5Fclose(file_);
+  ~H5File() { close(); }
+  /// Closes the file and renames it onto its final name (without it the temporary is removed).
+  void commit() {
+    close();
+    out_.commit();
   }
   /// Group at an absolute path ("/" = root), parents created as needed.
   hid_t group(const std::string& name) {
@@ -97,6 +101,13 @@ class H5File {
     H5Dclose(set);
     H5Sclose(space);
   }
+  void close() {
+    for (auto it = groups_.rbegin(); it != groups_.rend(); ++it) H5Gclose(it->second);
+    groups_.clear();
+    if (file_ >= 0) H5Fclose(file_);
+    file_ = -1;
+  }
+  smoothsim::io::AtomicFile out_;
   fs::path path_;
   hid_t file_ = -1;
   std::vector<std::pair<std::string, hid_t>> groups_;
@@ -233,6 +244,7 @@ void writeExperimentsH5(const std::vector<ExperimentResult>& results, const json
                           "(toolpath/path.hpp PathError; zero where the IK failed)"));
     }
   }
+  h5.commit();
 }
 
 fs::path writeReport(const std::vector<ExperimentResult>& results, const json& summary,
@@ -446,9 +458,7 @@ fs::path writeReport(const std::vector<ExperimentResult>& results, const json& s
        "document.getElementsByTagName('table').length);});</script>\n</body></html>\n";
 
   const fs::path page = report / "index.html";
-  std::ofstream out(page);
-  if (!out) throw std::runtime_error("cannot write " + page.string());
-  out << h.str();
+  smoothsim::io::writeTextAtomically(page, h.str());
   return page;
 }
 

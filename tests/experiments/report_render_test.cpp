@@ -50,7 +50,7 @@ int main(int argc, char** argv) {
   fs::remove_all(out);
   fs::create_directories(out);
   if (run(shellQuoted(std::string(argv[1])) + " experiment run III --quick --quiet --configs " + shellQuoted(std::string(argv[2])) +
-          " --out " + shellQuoted(out) + " > " + shellQuoted(out / "run.log")) != 0) {
+          " --force --out " + shellQuoted(out) + " > " + shellQuoted(out / "run.log")) != 0) {
     return fail("smoothsim experiment run III --quick failed (see " + (out / "run.log").string() + ")");
   }
   const fs::path page = out / "report" / "index.html";
