@@ -35,5 +35,14 @@ find_package(tomlplusplus REQUIRED)
 target_sources(smoothsim_cli PRIVATE simulate_config.cpp)
 target_link_libraries(smoothsim_cli PUBLIC tomlplusplus::tomlplusplus)  # in simulate_config.hpp
 
+# `sweep` (command_sweep.cpp): cases on threads and MPI ranks (OpenMPI from Debian's
+# libopenmpi-dev; a plain run does not initialize MPI, sweep_runner.hpp). The C API, found
+# through the CXX component (the project enables no C language) without the C++ bindings.
+set(MPI_CXX_SKIP_MPICXX ON)
+find_package(MPI REQUIRED COMPONENTS CXX)
+find_package(Threads REQUIRED)
+target_sources(smoothsim_cli PRIVATE sweep.cpp sweep_store.cpp sweep_runner.cpp)
+target_link_libraries(smoothsim_cli PRIVATE MPI::MPI_CXX Threads::Threads)
+
 add_executable(smoothsim main.cpp)
 target_link_libraries(smoothsim PRIVATE smoothsim_cli smoothsim_warnings)

@@ -28,6 +28,9 @@ void addExperimentRunCommand(CLI::App& experiment);
 /// `experiment fit I|II|III|all`: fit of the BC group to the paper (command_experiment_fit.cpp).
 void addExperimentFitCommand(CLI::App& experiment);
 
+/// `sweep --config SWEEP.toml --out DIR`: parameter sweeps on threads / MPI (command_sweep.cpp).
+void addSweepCommand(CLI::App& app);
+
 /// `check --baseline B --run S`: regression check of two summary.json (command_check.cpp).
 void addCheckCommand(CLI::App& app);
 

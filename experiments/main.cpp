@@ -57,6 +57,7 @@ int main(int argc, char** argv) {
   smoothsim::cli::addExperimentCalibrationCommand(*experiment);
   smoothsim::cli::addExperimentRunCommand(*experiment);
   smoothsim::cli::addExperimentFitCommand(*experiment);
+  smoothsim::cli::addSweepCommand(app);
 
   try {
     app.parse(argc, argv);
