@@ -101,7 +101,7 @@ if $experiments; then
     t1=$(date +%s.%N)
     printf '%s\t%s\t%s\n' "$fidelity" "$(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.3f", b - a }')" "$dir/summary.json" \
       >> "$out_dir/experiments.tsv"
-    echo "experiments $t0 $t1" >> "$out_dir/phases.tsv"
+    echo "experiment_$fidelity $t0 $t1" >> "$out_dir/phases.tsv"
   done
 fi
 

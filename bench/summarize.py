@@ -263,7 +263,7 @@ def rows(run):
         peer = value_of(run, f["peer_value"])
         ratio = value / peer if value is not None and peer not in (None, 0) else None
         src = f["value"]
-        exe = src[0] if src[0] not in ("const", "exp") else ("experiments" if src[0] == "exp" else "")
+        exe = src[0] if src[0] not in ("const", "exp") else ("experiment_default" if src[0] == "exp" else "")
         note = ""
         if value is not None and f["note"]:
             entry = run.entry(src[0], src[1]) if src[0] not in ("const", "exp") else {}
