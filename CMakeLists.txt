@@ -17,6 +17,26 @@ if(DEFINED ENV{CI} AND "$ENV{CI}" STREQUAL "true")
 endif()
 option(SMOOTHSIM_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(SMOOTHSIM_BUILD_BENCH "Build the benchmarks in bench/" ON)
+# Reliability builds (./run.sh sanitize, ./run.sh fuzz; README "Sanitizers and fuzzing").
+option(SMOOTHSIM_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(SMOOTHSIM_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; implies the sanitizers)" OFF)
+if(SMOOTHSIM_FUZZ AND NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "SMOOTHSIM_FUZZ needs clang (CXX=clang++), not ${CMAKE_CXX_COMPILER_ID}")
+endif()
+if(SMOOTHSIM_SANITIZE OR SMOOTHSIM_FUZZ)
+  set(SMOOTHSIM_SANITIZER_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined
+                                -fno-omit-frame-pointer)
+  add_compile_options(${SMOOTHSIM_SANITIZER_FLAGS})
+  add_link_options(${SMOOTHSIM_SANITIZER_FLAGS})
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    # Under ASan GCC 12 warns maybe-uninitialized inside libstdc++ (std::regex, std::function):
+    # false positives of the instrumentation; the normal build keeps the warning.
+    add_compile_options(-Wno-maybe-uninitialized)
+  endif()
+  if(SMOOTHSIM_FUZZ)
+    add_compile_options(-fsanitize=fuzzer-no-link)  # coverage for libFuzzer in every library
+  endif()
+endif()
 
 add_library(smoothsim_warnings INTERFACE)
 target_compile_options(smoothsim_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
@@ -49,6 +69,9 @@ add_subdirectory(experiments)
 if(SMOOTHSIM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(SMOOTHSIM_BUILD_TESTS OR SMOOTHSIM_FUZZ)
+  add_subdirectory(tests/fuzz)  # fuzz targets (SMOOTHSIM_FUZZ) or their regression ctests
 endif()
 if(SMOOTHSIM_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)

@@ -2,6 +2,9 @@
 # smoothsim's two commands (see README.md):
 #   ./run.sh test         install missing Debian packages, configure, build, run the whole ctest suite
 #   ./run.sh experiments  same set-up, then run the main job (Experiments I-III) into out/
+#   ./run.sh sanitize     build in build-asan with AddressSanitizer + UBSan, run the unit tests
+#   ./run.sh fuzz         build the libFuzzer targets with clang in build-fuzz, run their
+#                         regression inputs, then fuzz each target for FUZZ_SECONDS (default 20)
 # Environment: BUILD_DIR (default build), JOBS (default nproc), CI=true turns warnings into errors.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")"
@@ -39,16 +42,85 @@ install_missing_packages() {
     "${missing[@]}" >/dev/null
 }
 
+# build [extra cmake arguments]: configure (Release unless the arguments say otherwise) and build.
 build() {
   install_missing_packages
   local werror=OFF
   [ "${CI:-}" = "true" ] && werror=ON
-  log "configuring ($BUILD_DIR, Release, -Werror=$werror)"
-  cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release -DSMOOTHSIM_WERROR="$werror" >/dev/null
+  log "configuring ($BUILD_DIR, -Werror=$werror${*:+, $*})"
+  cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release -DSMOOTHSIM_WERROR="$werror" "$@" >/dev/null
   log "building with $JOBS jobs"
   local start=$SECONDS
   cmake --build "$BUILD_DIR" -j "$JOBS"
   log "build finished in $((SECONDS - start)) s"
+}
+
+# Any sanitizer finding is fatal, with a stack trace (for the sanitize and fuzz modes).
+sanitizer_environment() {
+  export ASAN_OPTIONS=${ASAN_OPTIONS:-halt_on_error=1:abort_on_error=1:detect_leaks=1:detect_stack_use_after_return=1:check_initialization_order=1:strict_init_order=1}
+  export UBSAN_OPTIONS=${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}
+}
+
+# The unit tests under ASan + UBSan (gcc, -O1 with asserts on, no benchmarks). Not run here:
+#   label "browser": headless Chromium renders the report (a browser, not our code, under test).
+run_sanitize() {
+  sanitizer_environment
+  BUILD_DIR=build-asan build -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DSMOOTHSIM_SANITIZE=ON -DSMOOTHSIM_BUILD_BENCH=OFF
+  log "running the ctest suite under ASan + UBSan"
+  local start=$SECONDS
+  ctest --test-dir build-asan --output-on-failure -j "$JOBS" -LE browser
+  log "sanitized tests finished in $((SECONDS - start)) s"
+}
+
+# libFuzzer targets (tests/fuzz/fuzz_<name>.cpp): clang, -fsanitize=fuzzer,address,undefined.
+# Each target first runs every file of tests/fuzz/regressions/<name>/, then fuzzes from its seeds
+# (tests/fuzz/corpus/<name>/; new inputs go to build-fuzz/corpus/<name>/) for FUZZ_SECONDS.
+# Crashing inputs are written to build-fuzz/artifacts/. Warnings are the gcc build's business.
+run_fuzz() {
+  sanitizer_environment
+  install_missing_packages
+  local dir=build-fuzz seconds=${FUZZ_SECONDS:-20} start=$SECONDS failed=()
+  log "configuring ($dir, clang++, libFuzzer + ASan + UBSan)"
+  CI= CXX=clang++ cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1" -DSMOOTHSIM_FUZZ=ON -DSMOOTHSIM_WERROR=OFF \
+    -DSMOOTHSIM_BUILD_TESTS=OFF -DSMOOTHSIM_BUILD_BENCH=OFF >/dev/null
+  CI= cmake --build "$dir" -j "$JOBS" --target fuzz_all
+  log "fuzz targets built in $((SECONDS - start)) s"
+  mkdir -p "$dir/artifacts"
+  # The targets write each input to a scratch file: keep that in memory where possible.
+  [ -d /dev/shm ] && [ -w /dev/shm ] && export TMPDIR=${TMPDIR:-/dev/shm}
+  for src in tests/fuzz/fuzz_*.cpp; do
+    local name bin regressions=()
+    name=$(basename "$src" .cpp)
+    name=${name#fuzz_}
+    bin="$dir/bin/fuzz_$name"
+    shopt -s nullglob
+    regressions=(tests/fuzz/regressions/"$name"/*)
+    shopt -u nullglob
+    if [ ${#regressions[@]} -gt 0 ]; then
+      log "fuzz_$name: ${#regressions[@]} regression inputs"
+      "$bin" -rss_limit_mb=2048 -timeout=10 "${regressions[@]}" >"$dir/artifacts/$name.regressions.log" 2>&1 \
+        || { failed+=("$name (regressions, see $dir/artifacts/$name.regressions.log)"); continue; }
+    fi
+    mkdir -p "$dir/corpus/$name"
+    log "fuzz_$name: fuzzing for $seconds s"
+    if ! "$bin" -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=10 -print_final_stats=1 \
+        -artifact_prefix="$dir/artifacts/$name-" "$dir/corpus/$name" "tests/fuzz/corpus/$name" \
+        >"$dir/artifacts/$name.log" 2>&1; then
+      tail -n 40 "$dir/artifacts/$name.log" >&2
+      failed+=("$name (see $dir/artifacts/$name.log)")
+    else
+      grep -E '^#[0-9]+.*DONE|stat::number_of_executed_units|stat::average_exec_per_sec' \
+        "$dir/artifacts/$name.log" | tr '\n' ' ' >&2
+      echo >&2
+    fi
+  done
+  log "fuzzing finished in $((SECONDS - start)) s"
+  if [ ${#failed[@]} -gt 0 ]; then
+    log "fuzz targets that crashed: ${failed[*]}"
+    return 1
+  fi
 }
 
 # The main job: Experiments I-III end to end at default fidelity into out/experiments (summary.json,
@@ -74,8 +146,14 @@ case "${1:-}" in
     build
     run_experiments
     ;;
+  sanitize)
+    run_sanitize
+    ;;
+  fuzz)
+    run_fuzz
+    ;;
   *)
-    echo "usage: ./run.sh test | ./run.sh experiments" >&2
+    echo "usage: ./run.sh test | ./run.sh experiments | ./run.sh sanitize | ./run.sh fuzz" >&2
     exit 2
     ;;
 esac

@@ -1,0 +1,12 @@
+// Gwyddion Simple Field .gsf (metrology/io/gsf.cpp).
+#include "metrology/io/surface_io.hpp"
+#include "tests/fuzz/fuzz_util.hpp"
+#include "tests/fuzz/surface_check.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  namespace io = smoothsim::metrology::io;
+  using namespace smoothsim::fuzz;
+  const auto path = writeInputFile(data, size, "input.gsf");
+  readsOrFailsCleanly([&] { checkSurface(io::readSurface(path)); });
+  return 0;
+}
