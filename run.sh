@@ -20,6 +20,7 @@ PACKAGES=(
   libplplot-dev plplot-driver-cairo libbenchmark-dev
   openmpi-bin libopenmpi-dev  # smoothsim sweep across processes/machines (mpirun)
   libceres-dev                # bench: our LM/CILM against Ceres Solver on the same problem
+  python3                     # bench/summarize.py (standard library only): the benchmark table
   clang libclang-rt-14-dev    # libFuzzer targets and the sanitizer build
   chromium  # the report test renders the page headless
 )
