@@ -9,7 +9,7 @@
 #include "metrology/statistics.hpp"
 #include "metrology/surface.hpp"
 
-#include "bench/timing.hpp"
+#include "bench/fftw_floor.hpp"
 
 #include <benchmark/benchmark.h>
 
@@ -61,7 +61,6 @@ BENCHMARK(BM_FftwForwardInverse2048)->Unit(benchmark::kMillisecond)->UseRealTime
 void BM_BandpassStatsPsd2048(benchmark::State& state) {
   const mt::Surface& map = testMap();
   mt::BandpassFilter filter(kN, kN, kDx, kDx, mt::BandpassOptions{}, /*measure_plan=*/true);
-  mt::Fft2d floor_fft(kN, kN, /*measure=*/true);
   const mt::Mask aperture = mt::circularMask(map, {0.0, 0.0}, 160e-3);
   mt::Psd1dEngine psd_engine(kN, kN);
   mt::Surface filtered;
@@ -69,20 +68,13 @@ void BM_BandpassStatsPsd2048(benchmark::State& state) {
   // the timed passes show the steady state of a planned, reused pipeline.
   filter.apply(map, filtered);
   benchmark::DoNotOptimize(psd_engine.compute(filtered).psd_m2m.data());
-  smoothsim::bench::sideBySide(
-      state, [&] { floor_fft.realBuffer() = map.height_m; },
-      [&] {
-        floor_fft.executeForward();
-        floor_fft.executeInverse();
-        benchmark::DoNotOptimize(floor_fft.realBuffer().data());
-      },
-      [&] {
-        filter.apply(map, filtered);
-        const mt::Statistics st = mt::statistics(filtered, aperture);
-        const mt::Psd1d psd = psd_engine.compute(filtered);
-        benchmark::DoNotOptimize(st.rms_m);
-        benchmark::DoNotOptimize(psd.psd_m2m.data());
-      });
+  smoothsim::bench::againstFftwFloor(state, map.height_m, /*measure=*/true, [&] {
+    filter.apply(map, filtered);
+    const mt::Statistics st = mt::statistics(filtered, aperture);
+    const mt::Psd1d psd = psd_engine.compute(filtered);
+    benchmark::DoNotOptimize(st.rms_m);
+    benchmark::DoNotOptimize(psd.psd_m2m.data());
+  });
 }
 BENCHMARK(BM_BandpassStatsPsd2048)->Unit(benchmark::kMillisecond)->UseManualTime()->MinTime(2.0);
 
@@ -92,20 +84,12 @@ BENCHMARK(BM_BandpassStatsPsd2048)->Unit(benchmark::kMillisecond)->UseManualTime
 void BM_BandpassVsFftw2048(benchmark::State& state) {
   const mt::Surface& map = testMap();
   mt::BandpassFilter filter(kN, kN, kDx, kDx, mt::BandpassOptions{}, /*measure_plan=*/true);
-  mt::Fft2d floor_fft(kN, kN, /*measure=*/true);
   mt::Surface filtered;
   filter.apply(map, filtered);  // warm-up (first touch of the buffers)
-  smoothsim::bench::sideBySide(
-      state, [&] { floor_fft.realBuffer() = map.height_m; },
-      [&] {
-        floor_fft.executeForward();
-        floor_fft.executeInverse();
-        benchmark::DoNotOptimize(floor_fft.realBuffer().data());
-      },
-      [&] {
-        filter.apply(map, filtered);
-        benchmark::DoNotOptimize(filtered.height_m.data());
-      });
+  smoothsim::bench::againstFftwFloor(state, map.height_m, /*measure=*/true, [&] {
+    filter.apply(map, filtered);
+    benchmark::DoNotOptimize(filtered.height_m.data());
+  });
 }
 BENCHMARK(BM_BandpassVsFftw2048)->Unit(benchmark::kMillisecond)->UseManualTime()->MinTime(2.0);
 

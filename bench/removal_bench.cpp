@@ -20,8 +20,7 @@
 #include <cmath>
 #include <vector>
 
-#include "bench/timing.hpp"
-#include "metrology/fft.hpp"
+#include "bench/fftw_floor.hpp"
 #include "removal/engine_common.hpp"
 #include "removal/initial_surface.hpp"
 #include "removal/planar_raster.hpp"
@@ -193,21 +192,13 @@ void BM_PlateFilterVsFftw(benchmark::State& state) {
   const detail::Canvas canvas = detail::makeCanvas(c.part, reach);
   const detail::Grid h = detail::embed(c.part, canvas);
   detail::PlateFilter filter(c.options.tool, canvas, measure);
-  metrology::Fft2d floor_fft(canvas.ny, canvas.nx, measure);
   detail::Grid h_u;
   long ffts = 0;
   filter.unfollowed(h, h_u, &ffts);  // warm-up (first touch of the buffers)
-  smoothsim::bench::sideBySide(
-      state, [&] { floor_fft.realBuffer() = h; },
-      [&] {
-        floor_fft.executeForward();
-        floor_fft.executeInverse();
-        benchmark::DoNotOptimize(floor_fft.realBuffer().data());
-      },
-      [&] {
-        filter.unfollowed(h, h_u, &ffts);
-        benchmark::DoNotOptimize(h_u.data());
-      });
+  smoothsim::bench::againstFftwFloor(state, h, measure, [&] {
+    filter.unfollowed(h, h_u, &ffts);
+    benchmark::DoNotOptimize(h_u.data());
+  });
   state.counters["canvas_px"] = static_cast<double>(canvas.nx * canvas.ny);
   state.SetLabel(measure ? "FFTW_MEASURE" : "FFTW_ESTIMATE");
 }

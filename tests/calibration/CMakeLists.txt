@@ -10,7 +10,7 @@ find_package(Ceres QUIET)
 if(Ceres_FOUND)
   smoothsim_test(NAME calibration_ceres_test
     SOURCES ceres_agreement_test.cpp
-    DEPS smoothsim::calibration smoothsim::kinematics Ceres::ceres)
+    DEPS smoothsim::calibration smoothsim::calibration_io smoothsim::kinematics Ceres::ceres)
 else()
   message(STATUS "Ceres Solver not found (Debian libceres-dev): calibration_ceres_test not built")
 endif()

@@ -4,7 +4,11 @@
 #include "bench/ceres_identification.hpp"
 
 #include "calibration/identifier.hpp"
+#include "calibration/io/dataset_csv.hpp"
+#include "calibration/registration.hpp"
 #include "calibration/scenario.hpp"
+#include "calibration/tracker_calibration.hpp"
+#include "kinematics/robot_model.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -25,6 +29,21 @@ const CalibrationProblem& paperProblem() {
     return CalibrationProblem(s.trackerNominal(),
                               MeasurementSet(s.measurements.begin(), s.measurements.begin() + 120),
                               MeasurementSet{});
+  }();
+  return p;
+}
+
+// Real data: the committed IRB120 + FARO slice (reflector 1), registered, frames + DH (27 free):
+// worse conditioned than paper_tx200 (base and reflector frames free).
+const IdentificationProblem& realProblem() {
+  static const IdentificationProblem p = [] {
+    MeasurementSet data;
+    for (const Measurement& m :
+         calibration::io::readDataCsv(std::string(SMOOTHSIM_TEST_DATA_DIR) + "/irb120_faro_slice.csv").measurements) {
+      if (m.reflector == 0) data.push_back(m);
+    }
+    const kinematics::RobotModel nominal = kinematics::irb120();
+    return trackerProblem(nominal, registerFrames(nominal, data), data, {}, TermSet::kGeometric);
   }();
   return p;
 }
@@ -56,6 +75,33 @@ TEST_CASE("Ceres agreement: LM, ILM, CILM and Ceres LM reach the same cost on pa
     CHECK(relativeDifference(f, ceres_run.final_cost) < 1e-9);
     // The same point, not only the same cost: scaled variables (unit-RMS Jacobian columns).
     CHECK((x - x_ceres).cwiseQuotient(s).norm() < 1e-3 * x_ceres.cwiseQuotient(s).norm());
+  }
+}
+
+TEST_CASE("Ceres agreement: LM, ILM and CILM (tight) reach Ceres' cost on real IRB120 data",
+          "[calibration][ceres]") {
+  const IdentificationProblem& p = realProblem();
+  Eigen::VectorXd x_ceres = Eigen::VectorXd::Zero(p.numParameters());
+  const bench::CeresRun ceres_run = bench::solveWithCeres(
+      p, bench::ceresOptions(ceres::DENSE_QR, bench::CeresTolerances::kTight),
+      bench::CeresBlocks::kWhole, &x_ceres);
+  INFO(ceres_run.report);
+  REQUIRE(ceres_run.usable);
+  // CILM keeps the paper's constant damping and converges linearly on this problem: its default
+  // stop (relative RMSE change 1e-9 per round) leaves it ~1e-8 above the optimum (BENCHMARKS.md),
+  // so it is held to 1e-9 with its tolerances at the floor.
+  CilmOptions cilm_tight;
+  cilm_tight.common.function_tolerance = 1e-15;
+  cilm_tight.common.max_iterations = 500;
+  cilm_tight.parameter_tolerance = 1e-15;
+  for (const IdentifierOptions& o :
+       {IdentifierOptions{LmOptions{}}, IdentifierOptions{IlmOptions{}}, IdentifierOptions{cilm_tight}}) {
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(p.numParameters());
+    const Summary sum = solve(o, p, &x);
+    const double f = bench::halfSquaredNorm(p, x);
+    INFO(sum.BriefReport() << "\nF ours " << f << ", F Ceres " << ceres_run.final_cost);
+    CHECK(sum.converged());
+    CHECK(relativeDifference(f, ceres_run.final_cost) < 1e-9);
   }
 }
 
