@@ -43,7 +43,8 @@ add_custom_target(bench_all
 # so the benchmarks cannot rot, and the summary script reduces their JSON (run_all.sh --smoke).
 if(SMOOTHSIM_BUILD_TESTS)
   add_test(NAME bench-smoke:run_all
-           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_all.sh --smoke --build-dir ${CMAKE_BINARY_DIR})
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_all.sh --smoke --build-dir ${CMAKE_BINARY_DIR}
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/smoke_run)
   set_tests_properties(bench-smoke:run_all PROPERTIES LABELS bench-smoke TIMEOUT 120)
   # The table script on a recorded run: every figure and ratio as expected.
   add_test(NAME bench-smoke:summarize_fixture
