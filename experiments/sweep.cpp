@@ -19,6 +19,9 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
+/// More cases than this is surely a mistake in the sweep file (and would not fit the table).
+constexpr std::size_t kMaxCases = 100000;
+
 std::vector<std::string> splitKey(const std::string& key) {
   std::vector<std::string> parts;
   std::size_t start = 0;
@@ -38,6 +41,16 @@ void flatten(toml::table& table, const std::string& prefix,
     if (toml::table* sub = node.as_table()) flatten(*sub, key, out);
     else out->emplace_back(key, &node);
   }
+}
+
+/// flatten() in the order of the sweep file (source line), not toml++'s key order.
+std::vector<std::pair<std::string, toml::node*>> leavesInFileOrder(toml::table& table) {
+  std::vector<std::pair<std::string, toml::node*>> leaves;
+  flatten(table, "", &leaves);
+  std::stable_sort(leaves.begin(), leaves.end(), [](const auto& a, const auto& b) {
+    return a.second->source().begin.line < b.second->source().begin.line;
+  });
+  return leaves;
 }
 
 std::string tomlText(const toml::node& node) {
@@ -81,20 +94,19 @@ void assign(toml::table& table, const std::string& key, toml::node& value, bool 
 }
 
 /// Sets the dotted `key` of an experiment config table to `value` ("section.key",
-/// "group.<name>.<key>" or "group.<key>" for every group). `where` prefixes the messages.
-void applyOverride(toml::table& root, const std::string& key, toml::node& value,
-                   const std::string& where) {
+/// "group.<name>.<key>" or "group.<key>" for every group). The caller says where the key is from.
+void applyOverride(toml::table& root, const std::string& key, toml::node& value) {
   const std::vector<std::string> parts = splitKey(key);
   for (const std::string& p : parts) {
-    if (p.empty()) throw std::invalid_argument(where + ": empty part in the dotted key");
+    if (p.empty()) throw std::invalid_argument("empty part in the dotted key");
   }
   if (parts.size() < 2) {
-    throw std::invalid_argument(where + ": expected a dotted key section.key (e.g. "
-                                        "tool.pad_diameter_mm, group.CILM.method)");
+    throw std::invalid_argument(
+        "expected a dotted key section.key (e.g. tool.pad_diameter_mm, group.CILM.method)");
   }
   if (parts[0] == "group") {
     toml::array* groups = root.get_as<toml::array>("group");
-    if (!groups) throw std::invalid_argument(where + ": the base config has no [[group]]");
+    if (!groups) throw std::invalid_argument("the base config has no [[group]]");
     if (parts.size() == 2) {  // every group
       for (toml::node& g : *groups) {
         if (toml::table* t = g.as_table()) assign(*t, parts[1], value, true);
@@ -113,18 +125,16 @@ void applyOverride(toml::table& root, const std::string& key, toml::node& value,
       names += (names.empty() ? "" : ", ") + name->get();
     }
     throw std::invalid_argument(
-        where + (parts.size() == 3
-                     ? fmt::format(": the base config has no [[group]] named '{}' (groups: {})",
-                                   parts[1], names)
-                     : std::string(": expected group.<key> or group.<name>.<key>")));
+        parts.size() == 3
+            ? fmt::format("the base config has no [[group]] named '{}' (groups: {})", parts[1], names)
+            : std::string("expected group.<key> or group.<name>.<key>"));
   }
   toml::table* t = &root;
   for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
     if (!t->contains(parts[i])) t->insert(parts[i], toml::table{});
     t = t->get(parts[i])->as_table();
     if (!t) {
-      throw std::invalid_argument(fmt::format("{}: '{}' is not a section of the config", where,
-                                              parts[i]));
+      throw std::invalid_argument(fmt::format("'{}' is not a section of the config", parts[i]));
     }
   }
   assign(*t, parts.back(), value, false);
@@ -171,7 +181,7 @@ toml::table caseTable(const SweepSpec& spec, const std::vector<SweepOverride>& o
   toml::table root = parseTomlText(spec.base_text, spec.base_path);
   toml::table sweep = parseTomlText(spec.sweep_text, spec.path);
   for (const SweepOverride& o : overrides) {
-    applyOverride(root, o.key, overrideNode(sweep, o), o.where);
+    applyOverride(root, o.key, overrideNode(sweep, o));
   }
   return root;
 }
@@ -276,11 +286,7 @@ SweepSpec loadSweep(const std::string& path, bool quick) {
                        n.source().begin.line);
   };
   if (grid) {
-    std::vector<std::pair<std::string, toml::node*>> leaves;
-    flatten(*grid, "", &leaves);
-    std::stable_sort(leaves.begin(), leaves.end(), [](const auto& a, const auto& b) {
-      return a.second->source().begin.line < b.second->source().begin.line;
-    });
+    const std::vector<std::pair<std::string, toml::node*>> leaves = leavesInFileOrder(*grid);
     std::vector<std::size_t> sizes;
     for (const auto& [key, node] : leaves) {
       const toml::array* values = node->as_array();
@@ -292,7 +298,12 @@ SweepSpec loadSweep(const std::string& path, bool quick) {
     }
     if (leaves.empty()) throw std::invalid_argument(path + ": [grid] is empty");
     std::size_t n = 1;
-    for (const std::size_t s : sizes) n *= s;
+    for (const std::size_t s : sizes) {
+      if (n > kMaxCases / s) {
+        throw std::invalid_argument(fmt::format("{}: [grid] has more than {} cases", path, kMaxCases));
+      }
+      n *= s;
+    }
     for (std::size_t i = 0; i < n; ++i) {
       std::vector<SweepOverride> o;
       std::size_t rest = i;
@@ -304,7 +315,7 @@ SweepSpec loadSweep(const std::string& path, bool quick) {
       for (std::size_t k = 0; k < leaves.size(); ++k) {
         const toml::node& v = *leaves[k].second->as_array()->get(digit[k]);
         o.push_back({leaves[k].first, true, 0, digit[k], describe("[grid]", leaves[k].first, v),
-                     tomlText(v)});
+                     tomlText(v), static_cast<int>(v.source().begin.line)});
       }
       per_case.push_back(std::move(o));
     }
@@ -312,14 +323,13 @@ SweepSpec loadSweep(const std::string& path, bool quick) {
     for (std::size_t e = 0; e < list->size(); ++e) {
       toml::table* t = list->get(e)->as_table();
       if (!t) throw std::invalid_argument(fmt::format("{}: [[case]] {} is not a table", path, e + 1));
-      std::vector<std::pair<std::string, toml::node*>> leaves;
-      flatten(*t, "", &leaves);
+      const std::vector<std::pair<std::string, toml::node*>> leaves = leavesInFileOrder(*t);
       if (leaves.empty()) throw std::invalid_argument(fmt::format("{}: [[case]] {} sets no key", path, e + 1));
       std::vector<SweepOverride> o;
       for (const auto& [key, node] : leaves) {
         if (std::find(spec.keys.begin(), spec.keys.end(), key) == spec.keys.end()) spec.keys.push_back(key);
         o.push_back({key, false, e, 0, describe(fmt::format("[[case]] {}", e + 1), key, *node),
-                     tomlText(*node)});
+                     tomlText(*node), static_cast<int>(node->source().begin.line)});
       }
       per_case.push_back(std::move(o));
     }
@@ -341,7 +351,12 @@ SweepSpec loadSweep(const std::string& path, bool quick) {
       try {
         loadExperimentConfig(caseTable(spec, {o}), spec.base_path);
       } catch (const std::exception& e) {
-        throw std::invalid_argument(o.where + ": " + e.what());
+        // The config parser names the key and the line of its node, which came from the sweep
+        // file: `where` says both already.
+        std::string why = e.what();
+        const std::string prefix = fmt::format("{}: key '{}' (line {}): ", spec.base_path, o.key, o.line);
+        if (why.rfind(prefix, 0) == 0) why = why.substr(prefix.size()) + " (base " + spec.base_path + ")";
+        throw std::invalid_argument(o.where + ": " + why);
       }
     }
   }

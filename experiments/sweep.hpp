@@ -38,6 +38,7 @@ struct SweepOverride {
   std::size_t element = 0;   ///< index in the [grid] list
   std::string where;         ///< "sweep.toml: [grid] key 'k' = v (line n)" for messages
   std::string text;          ///< the value as TOML text
+  int line = 0;              ///< of the value in the sweep file
 };
 
 /// One case of a sweep: the values of the swept keys.

@@ -12,3 +12,20 @@ add_test(NAME experiments:report_renders_in_headless_chromium
          COMMAND report_render_test $<TARGET_FILE:smoothsim> ${PROJECT_SOURCE_DIR}/experiments/configs)
 set_tests_properties(experiments:report_renders_in_headless_chromium PROPERTIES
                      SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS browser)
+
+# `smoothsim sweep`: the sweep file and the result store (unit tests), and end to end through the
+# real binary: a sweep under mpirun -np 2 and on 2 threads gives the one-process table
+# (SKIP, exit 77, without mpirun), and a run killed after its first case file resumes.
+smoothsim_test(NAME sweep_test SOURCES sweep_test.cpp DEPS smoothsim_cli)
+find_program(SMOOTHSIM_MPIRUN NAMES mpirun mpiexec)
+if(NOT SMOOTHSIM_MPIRUN)
+  set(SMOOTHSIM_MPIRUN "")
+endif()
+add_executable(sweep_e2e_test sweep_e2e_test.cpp)
+target_link_libraries(sweep_e2e_test PRIVATE smoothsim_warnings)
+foreach(mode IN ITEMS mpi_equals_one_process kill_and_resume)
+  add_test(NAME experiments:sweep_${mode}
+           COMMAND sweep_e2e_test ${mode} $<TARGET_FILE:smoothsim>
+                   ${PROJECT_SOURCE_DIR}/experiments/configs "${SMOOTHSIM_MPIRUN}")
+  set_tests_properties(experiments:sweep_${mode} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+endforeach()
