@@ -59,13 +59,17 @@ int main(int argc, char** argv) {
   smoothsim::cli::addExperimentFitCommand(*experiment);
   smoothsim::cli::addSweepCommand(app);
 
+  // Ctrl-C / SIGTERM: remove the temporaries of the files being written, then die by the
+  // signal; finished outputs are complete files, unfinished ones never appear (io::AtomicFile).
+  smoothsim::io::installInterruptCleanup();
+
+  // Exit codes: README "Exit codes", smoothsim::cli::ExitCode. One line on stderr for every error.
+  namespace cli = smoothsim::cli;
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
-  // Exit codes: README "Exit codes", smoothsim::cli::ExitCode. One line on stderr for every error.
-  namespace cli = smoothsim::cli;
     return app.exit(e);
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
