@@ -79,6 +79,17 @@ std::vector<std::string> experimentConfigFiles(const std::string& which, const s
   return files;
 }
 
+CLI::Validator nonNegativeInteger() {
+  return CLI::Validator(
+      [](const std::string& text) {
+        const auto first = text.find_first_not_of(" \t");
+        return first != std::string::npos && text[first] == '-'
+                   ? std::string("must be an integer >= 0, got " + text)
+                   : std::string();
+      },
+      "UINT>=0");
+}
+
 void addForceFlag(CLI::App* cmd, bool& force) {
   cmd->add_flag("--force", force,
                 "Write into an existing non-empty output directory (or over an existing output "

@@ -12,6 +12,7 @@
 
 namespace CLI {
 class App;
+class Validator;
 }
 
 namespace smoothsim::cli {
@@ -38,6 +39,10 @@ class OutcomeFailure : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+
+/// Validator for options stored as unsigned integers (seeds): rejects a leading '-', which
+/// CLI11 2.1 would silently convert to 2^64 - n ("--seed -5" must not mean seed 18446744073709551611).
+CLI::Validator nonNegativeInteger();
 
 /// Adds `--force` to `cmd` (overwrite an existing output directory or file).
 void addForceFlag(CLI::App* cmd, bool& force);

@@ -240,7 +240,8 @@ void addCalibrateCommand(CLI::App& app) {
   cmd->add_flag("--json", args->json_output, "Print one JSON object instead of text");
   cmd->add_option("--cv", args->cv, "K-fold cross-validation over poses (K >= 2): prints held-out RMSE");
   cmd->add_option("--seed", args->seed, "Seed of the fold shuffle and the stochastic identifiers")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(nonNegativeInteger());
   cmd->add_option("--max-iterations", args->max_iterations,
                   "Identifier iterations (0 = method default; GA-MSAA keeps its GA share, EKF-QIBAS needs >= 2)")
       ->capture_default_str();

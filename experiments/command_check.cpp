@@ -26,10 +26,10 @@ struct CheckArgs {
 
 nlohmann::json readJson(const std::string& path) {
   std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot read " + path);
+  if (!in) throw std::runtime_error(path + ": cannot open the summary file");
   try {
     return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse_error; out_of_range for 1e999
     throw std::runtime_error(path + ": not JSON: " + e.what());
   }
 }
@@ -78,10 +78,10 @@ void addCheckCommand(CLI::App& app) {
       "moved by more than rtol*|baseline| + atol, or is missing.");
   cmd->add_option("--baseline", args->baseline, "Baseline summary.json")->required();
   cmd->add_option("--run", args->run, "summary.json of the run to check")->required();
-  cmd->add_option("--rtol", args->rtol, "Relative tolerance (default 0.02)")
-      ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--atol", args->atol, "Absolute tolerance in the metric's unit (default 1e-9)")
-      ->check(CLI::NonNegativeNumber);
+  // Ranges are checked by compareSummaries (rtol, atol >= 0, finite), with a readable message.
+  cmd->add_option("--rtol", args->rtol, "Relative tolerance, >= 0 (default 0.02)");
+  cmd->add_option("--atol", args->atol,
+                  "Absolute tolerance in the metric's unit, >= 0 (default 1e-9)");
   cmd->add_flag("--json", args->json, "Print the result as one JSON object");
   cmd->callback([args] { checkCommand(*args); });
 }

@@ -497,9 +497,11 @@ void addExperimentCalibrationCommand(CLI::App& experiment) {
   cmd->add_option("--samples-per-case", settings->samples_per_case,
                   "Samples per case, split 80/20 (paper: 150)")
       ->check(CLI::Range(5, 1500));
-  cmd->add_option("--seed", settings->seed, "Seed of the case draws and the stochastic identifiers");
+  cmd->add_option("--seed", settings->seed, "Seed of the case draws and the stochastic identifiers")
+      ->check(nonNegativeInteger());
   cmd->add_option("--scenario-seed", settings->scenario_seed,
-                  "Seed of the simulated robot errors, poses and tracker noise");
+                  "Seed of the simulated robot errors, poses and tracker noise")
+      ->check(nonNegativeInteger());
   cmd->add_option("--scenario", settings->scenario, "Simulated scenario: paper_tx200 or geometric_only")
       ->check(CLI::IsMember({"paper_tx200", "geometric_only"}));
   cmd->add_option("--out", settings->out,

@@ -1,9 +1,11 @@
 // `smoothsim experiment run I|II|III|all`: the paper's smoothing Experiments I–III end to end
 // (experiments/pipeline.hpp), written to DIR/summary.json with a table on stdout.
 
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -29,7 +31,7 @@ struct RunArgs {
   bool quiet = false;
   bool json = false;
   bool force = false;
-  long long seed = -1;
+  std::optional<std::uint64_t> seed;  // replaces every seed when given
 };
 
 void runCommand(const RunArgs& a) {
@@ -38,7 +40,7 @@ void runCommand(const RunArgs& a) {
   const ProgressFn progress = stderrProgress(a.quiet);
   RunOptions run;
   run.quick = a.quick;
-  if (a.seed >= 0) run.seed = static_cast<std::uint64_t>(a.seed);
+  run.seed = a.seed;
 
   std::vector<ExperimentConfig> configs;
   for (const std::string& f : files) configs.push_back(loadExperimentConfig(f));  // fail early
@@ -86,7 +88,9 @@ void addExperimentRunCommand(CLI::App& experiment) {
   cmd->add_flag("--quick", args->quick,
                 "Small grid, few passes, fewer calibration poses ([quick] of each config)");
   cmd->add_option("--seed", args->seed,
-                  "Replace every seed (scenario; group g's surface gets seed+1+g), >= 0");
+                  "Replace every seed (scenario; group g's surface gets seed+1+g), an integer "
+                  ">= 0")
+      ->check(nonNegativeInteger());
   cmd->add_flag("--quiet", args->quiet, "No progress display on stderr");
   cmd->add_flag("--json", args->json, "Print summary.json to stdout instead of the table");
   cmd->callback([args] { runCommand(*args); });

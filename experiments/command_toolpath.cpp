@@ -797,14 +797,16 @@ void addToolpathCommand(CLI::App& parent) {
                 "Turn the tool x axis with the feed on backward lines (J6 turns 180 deg at every "
                 "line end); default: tool x along the pass's line direction on every line");
   cmd->add_option("--seed", args->seed, "Seed of the calibration scenario (true robot, tracker data)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(nonNegativeInteger());
   cmd->add_option("--train_samples", args->train_samples,
                   "Tracker poses used to identify each model (the rest measure the workspace "
                   "RMSE); paper: 80 % of 150 = 120")
       ->capture_default_str();
   cmd->add_option("--calibration_seed", args->calibration_seed,
                   "Seed of the training draw and of the stochastic identifiers")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(nonNegativeInteger());
   cmd->add_option("--exaggeration", args->exaggeration,
                   "Factor on the path deviations in the Fig 7 plots")
       ->capture_default_str();

@@ -172,8 +172,9 @@ const std::vector<std::string>& checkedMetrics() {
 
 std::vector<Deviation> compareSummaries(const nlohmann::json& baseline, const nlohmann::json& run,
                                         double rtol, double atol) {
-  if (!(rtol >= 0) || !(atol >= 0)) {
-    throw std::invalid_argument(fmt::format("check: rtol {} / atol {} must be >= 0", rtol, atol));
+  if (!(std::isfinite(rtol) && rtol >= 0) || !(std::isfinite(atol) && atol >= 0)) {
+    throw std::invalid_argument(
+        fmt::format("check: rtol {} / atol {} must be finite and >= 0", rtol, atol));
   }
   for (const auto* j : {&baseline, &run}) {
     if (!j->is_object() || !j->contains("experiments") || !(*j)["experiments"].is_array()) {

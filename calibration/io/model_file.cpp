@@ -61,7 +61,12 @@ double number(const json& j, const std::string& what, const std::string& source)
 }
 
 km::RobotModel jointsFromJson(const json& group, const std::string& name, const std::string& source) {
-  km::RobotModel m = km::robotByName(name);
+  km::RobotModel m;
+  try {
+    m = km::robotByName(name);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(fmt::format("{}: key 'robot': {}", source, e.what()));
+  }
   const json& si = at(group, "si", "", source);
   const json& joints = at(group, "joints", "", source);
   if (!si.is_array() || si.size() != km::kNumJoints || !joints.is_array() || joints.size() != km::kNumJoints) {
@@ -210,7 +215,7 @@ ModelFile readModelFile(const std::string& path) {
   json j;
   try {
     j = json::parse(in);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for a number like 1e999
     throw std::invalid_argument(fmt::format("{}: not valid JSON ({})", path, e.what()));
   }
   try {

@@ -13,6 +13,25 @@ add_test(NAME experiments:report_renders_in_headless_chromium
 set_tests_properties(experiments:report_renders_in_headless_chromium PROPERTIES
                      SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS browser)
 
+# Bad-input suite: one ctest per row of bad_input_cases.txt (every command × missing file, wrong
+# format, NaN, out-of-range value, unknown key, existing output): the exact exit code and the
+# exact one-line stderr message (bad_input_case.cmake). Fixtures in bad_input/.
+set(SMOOTHSIM_BAD_INPUT_TABLE ${CMAKE_CURRENT_SOURCE_DIR}/bad_input_cases.txt)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${SMOOTHSIM_BAD_INPUT_TABLE})
+file(READ ${SMOOTHSIM_BAD_INPUT_TABLE} bad_input_table)  # not file(STRINGS): rows hold '[' and ';'
+string(REGEX MATCHALL "\n[a-z_]+:[a-z_]+ \\| " bad_input_rows "\n${bad_input_table}")
+foreach(row IN LISTS bad_input_rows)
+  string(REGEX MATCH "[a-z_]+:[a-z_]+" case "${row}")
+  string(REPLACE ":" "_" scratch "${case}")
+  add_test(NAME bad_input:${case}
+           COMMAND ${CMAKE_COMMAND} -DBIN=$<TARGET_FILE:smoothsim> -DTABLE=${SMOOTHSIM_BAD_INPUT_TABLE}
+                   -DROW=${case} -DDATA=${CMAKE_CURRENT_SOURCE_DIR}/bad_input
+                   -DREPO=${PROJECT_SOURCE_DIR}
+                   -DSCRATCH=${CMAKE_CURRENT_BINARY_DIR}/bad_input_scratch/${scratch}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/bad_input_case.cmake)
+  set_tests_properties(bad_input:${case} PROPERTIES LABELS bad_input TIMEOUT 300)
+endforeach()
+
 # `smoothsim sweep`: the sweep file and the result store (unit tests), and end to end through the
 # real binary: a sweep under mpirun -np 2 and on 2 threads gives the one-process table
 # (SKIP, exit 77, without mpirun), and a run killed after its first case file resumes.
@@ -29,3 +48,10 @@ foreach(mode IN ITEMS mpi_equals_one_process kill_and_resume)
                    ${PROJECT_SOURCE_DIR}/experiments/configs "${SMOOTHSIM_MPIRUN}")
   set_tests_properties(experiments:sweep_${mode} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 endforeach()
+
+# Ctrl-C while the outputs are written: ended by SIGINT, no temporary left, outputs complete.
+add_test(NAME experiments:sigint_leaves_no_partial_output
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/interrupt_test.sh $<TARGET_FILE:smoothsim>
+                 ${PROJECT_SOURCE_DIR}/experiments/configs
+                 ${CMAKE_CURRENT_BINARY_DIR}/interrupt_scratch)
+set_tests_properties(experiments:sigint_leaves_no_partial_output PROPERTIES TIMEOUT 600)
