@@ -85,13 +85,7 @@ struct Contender {
 };
 
 template <typename Options>
-Contender ours(std::string name, Options o, bool tight) {
-  if (tight) {
-    o.common.function_tolerance = 1e-15;
-    o.common.max_iterations = 500;
-    o.parameter_tolerance = 1e-15;
-    if constexpr (requires { o.gradient_tolerance; }) o.gradient_tolerance = 1e-20;
-  }
+Contender ours(std::string name, Options o) {
   return {std::move(name), [o](const IdentificationProblem& p, Eigen::VectorXd* x) {
             const Summary s = calibration::solve(o, p, x);
             return Outcome{bench::halfSquaredNorm(p, *x), s.iterations, s.iterations,
@@ -119,11 +113,11 @@ std::vector<Contender> contenders() {
       ceresLm("ceres_cholesky", ceres::DENSE_NORMAL_CHOLESKY, CeresTolerances::kTight,
               CeresBlocks::kWhole),
       ceresLm("ceres_qr_per_pose", ceres::DENSE_QR, CeresTolerances::kTight, CeresBlocks::kPerPose),
-      ours("lm", LmOptions{}, false),
-      ours("lm_tight", LmOptions{}, true),
-      ours("ilm", IlmOptions{}, false),
-      ours("cilm", CilmOptions{}, false),
-      ours("cilm_tight", CilmOptions{}, true),
+      ours("lm", LmOptions{}),
+      ours("lm_tight", bench::atTheFloor(LmOptions{})),
+      ours("ilm", IlmOptions{}),
+      ours("cilm", CilmOptions{}),
+      ours("cilm_tight", bench::atTheFloor(CilmOptions{})),
   };
 }
 

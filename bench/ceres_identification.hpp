@@ -131,6 +131,18 @@ inline ceres::Solver::Options ceresOptions(ceres::LinearSolverType linear_solver
   return o;
 }
 
+/// Our identifier's options with the tolerances at the floor, as CeresTolerances::kTight for
+/// Ceres: function and parameter tolerance 1e-15, gradient 1e-20 where the method has one, 500
+/// iterations.
+template <typename Options>
+Options atTheFloor(Options o) {
+  o.common.function_tolerance = 1e-15;
+  o.common.max_iterations = 500;
+  o.parameter_tolerance = 1e-15;
+  if constexpr (requires { o.gradient_tolerance; }) o.gradient_tolerance = 1e-20;
+  return o;
+}
+
 /// Solves `problem` with Ceres from *x (updated in place).
 inline CeresRun solveWithCeres(const calibration::IdentificationProblem& problem,
                                const ceres::Solver::Options& options, CeresBlocks blocks,

@@ -50,29 +50,43 @@ const IdentificationProblem& realProblem() {
 
 double relativeDifference(double a, double b) { return std::abs(a - b) / std::abs(b); }
 
+// Tight Ceres (DENSE_QR, one block) from x = 0: the reference optimum, its solution in *x.
+bench::CeresRun ceresReference(const IdentificationProblem& p, Eigen::VectorXd* x) {
+  *x = Eigen::VectorXd::Zero(p.numParameters());
+  const bench::CeresRun run = bench::solveWithCeres(
+      p, bench::ceresOptions(ceres::DENSE_QR, bench::CeresTolerances::kTight),
+      bench::CeresBlocks::kWhole, x);
+  INFO(run.report);
+  REQUIRE(run.usable);
+  return run;
+}
+
+// Solves with `o` from x = 0, checks convergence and F within 1e-9 of Ceres' F; returns x.
+Eigen::VectorXd checkSameCost(const IdentifierOptions& o, const IdentificationProblem& p,
+                              double f_ceres) {
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(p.numParameters());
+  const Summary sum = solve(o, p, &x);
+  const double f = bench::halfSquaredNorm(p, x);
+  INFO(sum.BriefReport() << "\nF ours " << f << ", F Ceres " << f_ceres);
+  CHECK(sum.converged());
+  CHECK(relativeDifference(f, f_ceres) < 1e-9);
+  return x;
+}
+
 }  // namespace
 
 TEST_CASE("Ceres agreement: LM, ILM, CILM and Ceres LM reach the same cost on paper_tx200",
           "[calibration][ceres]") {
   const CalibrationProblem& p = paperProblem();
-  Eigen::VectorXd x_ceres = Eigen::VectorXd::Zero(p.numParameters());
-  const bench::CeresRun ceres_run = bench::solveWithCeres(
-      p, bench::ceresOptions(ceres::DENSE_QR, bench::CeresTolerances::kTight), bench::CeresBlocks::kWhole, &x_ceres);
-  INFO(ceres_run.report);
-  REQUIRE(ceres_run.usable);
+  Eigen::VectorXd x_ceres;
+  const bench::CeresRun ceres_run = ceresReference(p, &x_ceres);
   // The wrapper hands Ceres our objective: its final cost is ours at its solution.
   CHECK(relativeDifference(ceres_run.final_cost, bench::halfSquaredNorm(p, x_ceres)) < 1e-14);
   CHECK(ceres_run.final_cost < 0.5 * ceres_run.initial_cost);
-
   const Eigen::VectorXd& s = p.columnScales();
   for (const IdentifierOptions& o : {IdentifierOptions{LmOptions{}}, IdentifierOptions{IlmOptions{}},
                                      IdentifierOptions{CilmOptions{}}}) {
-    Eigen::VectorXd x = Eigen::VectorXd::Zero(p.numParameters());
-    const Summary sum = solve(o, p, &x);
-    const double f = bench::halfSquaredNorm(p, x);
-    INFO(sum.BriefReport() << "\nF ours " << f << ", F Ceres " << ceres_run.final_cost);
-    CHECK(sum.converged());
-    CHECK(relativeDifference(f, ceres_run.final_cost) < 1e-9);
+    const Eigen::VectorXd x = checkSameCost(o, p, ceres_run.final_cost);
     // The same point, not only the same cost: scaled variables (unit-RMS Jacobian columns).
     CHECK((x - x_ceres).cwiseQuotient(s).norm() < 1e-3 * x_ceres.cwiseQuotient(s).norm());
   }
@@ -81,27 +95,15 @@ TEST_CASE("Ceres agreement: LM, ILM, CILM and Ceres LM reach the same cost on pa
 TEST_CASE("Ceres agreement: LM, ILM and CILM (tight) reach Ceres' cost on real IRB120 data",
           "[calibration][ceres]") {
   const IdentificationProblem& p = realProblem();
-  Eigen::VectorXd x_ceres = Eigen::VectorXd::Zero(p.numParameters());
-  const bench::CeresRun ceres_run = bench::solveWithCeres(
-      p, bench::ceresOptions(ceres::DENSE_QR, bench::CeresTolerances::kTight),
-      bench::CeresBlocks::kWhole, &x_ceres);
-  INFO(ceres_run.report);
-  REQUIRE(ceres_run.usable);
+  Eigen::VectorXd x_ceres;
+  const bench::CeresRun ceres_run = ceresReference(p, &x_ceres);
   // CILM keeps the paper's constant damping and converges linearly on this problem: its default
   // stop (relative RMSE change 1e-9 per round) leaves it ~1e-8 above the optimum (BENCHMARKS.md),
   // so it is held to 1e-9 with its tolerances at the floor.
-  CilmOptions cilm_tight;
-  cilm_tight.common.function_tolerance = 1e-15;
-  cilm_tight.common.max_iterations = 500;
-  cilm_tight.parameter_tolerance = 1e-15;
   for (const IdentifierOptions& o :
-       {IdentifierOptions{LmOptions{}}, IdentifierOptions{IlmOptions{}}, IdentifierOptions{cilm_tight}}) {
-    Eigen::VectorXd x = Eigen::VectorXd::Zero(p.numParameters());
-    const Summary sum = solve(o, p, &x);
-    const double f = bench::halfSquaredNorm(p, x);
-    INFO(sum.BriefReport() << "\nF ours " << f << ", F Ceres " << ceres_run.final_cost);
-    CHECK(sum.converged());
-    CHECK(relativeDifference(f, ceres_run.final_cost) < 1e-9);
+       {IdentifierOptions{LmOptions{}}, IdentifierOptions{IlmOptions{}},
+        IdentifierOptions{bench::atTheFloor(CilmOptions{})}}) {
+    checkSameCost(o, p, ceres_run.final_cost);
   }
 }
 
