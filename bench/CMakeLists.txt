@@ -34,10 +34,10 @@ endif()
 # (bench/run_all.sh; the smoothsim binary for the `experiment run all` figure).
 add_custom_target(bench_all
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_all.sh --build-dir ${CMAKE_BINARY_DIR}
-  DEPENDS ${SMOOTHSIM_BENCH_TARGETS} smoothsim
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
   USES_TERMINAL
   COMMENT "Running every benchmark (several minutes) and printing the summary table")
+add_dependencies(bench_all ${SMOOTHSIM_BENCH_TARGETS} smoothsim)
 
 # Smoke test (label bench-smoke): every benchmark executable runs its cheap benchmarks once,
 # so the benchmarks cannot rot, and the summary script reduces their JSON (run_all.sh --smoke).
