@@ -26,8 +26,9 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 target_link_libraries(smoothsim_cli PRIVATE PkgConfig::HDF5 ${OpenCV_LIBS})
 
 # `experiment run`: the Experiments I-III pipeline, summary and report helpers (the config reader
-# reuses simulate's TOML parser, simulate_config.cpp, and needs toml++).
-target_sources(smoothsim_cli PRIVATE pipeline.cpp fit.cpp summary.cpp report.cpp)
+# reuses simulate's TOML parser, simulate_config.cpp, and needs toml++); h5_writer.cpp writes
+# experiments.h5 and calibration.h5.
+target_sources(smoothsim_cli PRIVATE pipeline.cpp fit.cpp summary.cpp report.cpp h5_writer.cpp)
 
 # `simulate` (and `experiment run`): the TOML config parser, simulate_config.cpp, with toml++
 # from Debian's libtomlplusplus-dev.

@@ -6,11 +6,10 @@
 #include "calibration/scenario.hpp"
 #include "experiments/cli_util.hpp"
 #include "experiments/commands.hpp"
+#include "experiments/h5_writer.hpp"
 #include "metrology/io/atomic_file.hpp"
 #include "metrology/io/plot.hpp"
 #include "smoothsim/git_revision.hpp"
-
-#include <hdf5.h>
 
 #include <chrono>
 #include <cmath>
@@ -49,91 +48,6 @@ struct Settings {
   std::string out;
   bool json = false;
   bool force = false;
-};
-
-// ---- small HDF5 writer (C API) ---------------------------------------------------------------
-class H5Writer {
- public:
-  // Writes a temporary beside `path` (io::AtomicFile); commit() publishes it under `path`.
-  explicit H5Writer(const fs::path& path) : out_(path), path_(path) {
-    file_ = H5Fcreate(out_.path().c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-    if (file_ < 0) throw std::runtime_error(fmt::format("{}: cannot create HDF5 file", path.string()));
-  }
-  H5Writer(const H5Writer&) = delete;
-  H5Writer& operator=(const H5Writer&) = delete;
-  ~H5Writer() { close(); }
-  // Closes the file and renames it onto its final name (without it the temporary is removed).
-  void commit() {
-    close();
-    out_.commit();
-  }
-  // Creates (once) and returns the group at an absolute path like "/methods/CILM".
-  hid_t group(const std::string& name) {
-    if (name == "/") return file_;
-    if (auto it = groups_.find(name); it != groups_.end()) return it->second;
-    const auto slash = name.rfind('/');
-    const hid_t parent = group(slash == 0 ? "/" : name.substr(0, slash));
-    const hid_t g = H5Gcreate2(parent, name.substr(slash + 1).c_str(), H5P_DEFAULT, H5P_DEFAULT,
-                               H5P_DEFAULT);
-    check(g, name);
-    groups_[name] = g;
-    return g;
-  }
-  // Row-major float64 dataset of shape (rows, cols), cols = 0 for 1-D.
-  void dataset(const std::string& group_name, const std::string& name,
-               const std::vector<double>& values, hsize_t rows, hsize_t cols = 0) {
-    const hsize_t dims[2] = {rows, cols};
-    const hid_t space = H5Screate_simple(cols == 0 ? 1 : 2, dims, nullptr);
-    const hid_t set = H5Dcreate2(group(group_name), name.c_str(), H5T_IEEE_F64LE, space,
-                                 H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    check(set, group_name + "/" + name);
-    if (!values.empty()) {
-      check(H5Dwrite(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()),
-            group_name + "/" + name);
-    }
-    H5Dclose(set);
-    H5Sclose(space);
-  }
-  void attribute(const std::string& group_name, const std::string& name, double value) {
-    const hid_t space = H5Screate(H5S_SCALAR);
-    const hid_t attr = H5Acreate2(group(group_name), name.c_str(), H5T_IEEE_F64LE, space,
-                                  H5P_DEFAULT, H5P_DEFAULT);
-    check(attr, name);
-    check(H5Awrite(attr, H5T_NATIVE_DOUBLE, &value), name);
-    H5Aclose(attr);
-    H5Sclose(space);
-  }
-  void attribute(const std::string& group_name, const std::string& name, const std::string& value) {
-    const hid_t type = H5Tcopy(H5T_C_S1);
-    H5Tset_size(type, H5T_VARIABLE);
-    H5Tset_cset(type, H5T_CSET_UTF8);
-    const hid_t space = H5Screate(H5S_SCALAR);
-    const hid_t attr = H5Acreate2(group(group_name), name.c_str(), type, space, H5P_DEFAULT,
-                                  H5P_DEFAULT);
-    check(attr, name);
-    const char* data = value.c_str();
-    check(H5Awrite(attr, type, &data), name);
-    H5Aclose(attr);
-    H5Sclose(space);
-    H5Tclose(type);
-  }
-
- private:
-  void check(long long status, const std::string& what) const {
-    if (status < 0) {
-      throw std::runtime_error(fmt::format("{}: HDF5 write of '{}' failed", path_.string(), what));
-    }
-  }
-  void close() {
-    for (auto it = groups_.rbegin(); it != groups_.rend(); ++it) H5Gclose(it->second);
-    groups_.clear();
-    if (file_ >= 0) H5Fclose(file_);
-    file_ = -1;
-  }
-  smoothsim::io::AtomicFile out_;
-  fs::path path_;
-  hid_t file_ = -1;
-  std::map<std::string, hid_t> groups_;
 };
 
 // ---- helpers ---------------------------------------------------------------------------------
@@ -265,17 +179,17 @@ void writeFigures(const fs::path& dir, const cal::ComparisonResult& r) {
 void writeH5(const fs::path& path, const Settings& st, const cal::PaperScenario& scenario,
              const cal::ComparisonResult& r, const cal::CalibrationProblem& reference) {
   H5Writer h5(path);
-  h5.attribute("/", "git_revision", std::string(smoothsim::kGitRevision));
-  h5.attribute("/", "scenario", st.scenario);
-  h5.attribute("/", "scenario_seed", static_cast<double>(st.scenario_seed));
-  h5.attribute("/", "seed", static_cast<double>(st.seed));
-  h5.attribute("/", "cases", st.cases);
-  h5.attribute("/", "samples_per_case", st.samples_per_case);
-  h5.attribute("/", "units", std::string("lengths mm, angles deg, RMSE mm, time s"));
+  h5.attr("/", "git_revision", std::string(smoothsim::kGitRevision));
+  h5.attr("/", "scenario", st.scenario);
+  h5.attr("/", "scenario_seed", static_cast<double>(st.scenario_seed));
+  h5.attr("/", "seed", static_cast<double>(st.seed));
+  h5.attr("/", "cases", st.cases);
+  h5.attr("/", "samples_per_case", st.samples_per_case);
+  h5.attr("/", "units", std::string("lengths mm, angles deg, RMSE mm, time s"));
   // Parameters: names as one newline-separated attribute, true combinations per case.
   std::string names;
   for (const auto& n : r.cases.front().parameter_names) names += n + "\n";
-  h5.attribute("/parameters", "names", names);
+  h5.attr("/parameters", "names", names);
   const auto n = static_cast<hsize_t>(reference.numParameters());
   std::vector<double> truth, layout_truth;
   for (const auto& c : r.cases) {
@@ -284,26 +198,26 @@ void writeH5(const fs::path& path, const Settings& st, const cal::PaperScenario&
                               reference.isLength(static_cast<int>(k))));
     }
   }
-  h5.dataset("/parameters", "true_combinations", truth, r.cases.size(), n);
+  h5.doubles("/parameters", "true_combinations", truth, r.cases.size(), n);
   const km::ParamVector x_true = scenario.paperTrueErrors();
   for (int i = 0; i < km::kNumParams; ++i) {
     layout_truth.push_back(display(x_true[i], km::isLengthParameter(i)));
   }
-  h5.dataset("/parameters", "true_errors_layout39", layout_truth, km::kNumParams);
+  h5.doubles("/parameters", "true_errors_layout39", layout_truth, km::kNumParams);
   const auto& id = reference.identifiability();
-  h5.dataset("/identifiability", "candidate_singular_values",
+  h5.doubles("/identifiability", "candidate_singular_values",
              std::vector<double>(id.candidate_singular_values.data(),
                                  id.candidate_singular_values.data() + id.candidate_singular_values.size()),
              static_cast<hsize_t>(id.candidate_singular_values.size()));
-  h5.attribute("/identifiability", "rank", id.rank);
-  h5.attribute("/identifiability", "free_condition_number", id.free_condition_number);
+  h5.attr("/identifiability", "rank", id.rank);
+  h5.attr("/identifiability", "free_condition_number", id.free_condition_number);
 
   std::vector<double> bc_points;
   for (const auto& c : r.cases) {
     for (double e : c.before_point_errors_m) bc_points.push_back(e * kMmPerM);
   }
   const auto n_test = static_cast<hsize_t>(r.cases.front().test_indices.size());
-  h5.dataset("/bc", "test_point_errors_mm", bc_points, r.cases.size(), n_test);
+  h5.doubles("/bc", "test_point_errors_mm", bc_points, r.cases.size(), n_test);
   for (std::size_t m = 0; m < r.methods.size(); ++m) {
     const std::string g = "/methods/" + r.methods[m].method;
     std::vector<double> x, points, rmse;
@@ -322,14 +236,14 @@ void writeH5(const fs::path& path, const Settings& st, const cal::PaperScenario&
                                    rec.time_s});
       }
       const std::string cg = fmt::format("{}/case_{}", g, c + 1);
-      h5.dataset(cg, "curve", curve, cm.summary.records.size(), 5);
-      h5.attribute(cg, "columns", std::string("iteration,train_rmse_mm,test_rmse_mm,evaluations,time_s"));
-      h5.attribute(cg, "termination", std::string(cal::toString(cm.summary.termination)));
-      h5.attribute(cg, "time_s", cm.summary.time_s);
+      h5.doubles(cg, "curve", curve, cm.summary.records.size(), 5);
+      h5.attr(cg, "columns", std::string("iteration,train_rmse_mm,test_rmse_mm,evaluations,time_s"));
+      h5.attr(cg, "termination", std::string(cal::toString(cm.summary.termination)));
+      h5.attr(cg, "time_s", cm.summary.time_s);
     }
-    h5.dataset(g, "identified", x, r.cases.size(), n);
-    h5.dataset(g, "test_point_errors_mm", points, r.cases.size(), n_test);
-    h5.dataset(g, "test_rmse_mm", rmse, r.cases.size());
+    h5.doubles(g, "identified", x, r.cases.size(), n);
+    h5.doubles(g, "test_point_errors_mm", points, r.cases.size(), n_test);
+    h5.doubles(g, "test_rmse_mm", rmse, r.cases.size());
   }
   h5.commit();
 }

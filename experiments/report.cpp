@@ -1,7 +1,6 @@
 #include "experiments/report.hpp"
+#include "experiments/h5_writer.hpp"
 #include "experiments/summary.hpp"
-
-#include <hdf5.h>
 
 #include <cmath>
 #include <cstdint>
@@ -26,94 +25,7 @@ using nlohmann::json;
 
 // --- HDF5 -----------------------------------------------------------------------------------------
 
-/// A file being written: groups created on demand, datasets and attributes; closes everything.
-class H5File {
- public:
-  /// Writes a temporary beside `path` (io::AtomicFile); commit() publishes it under `path`.
-  explicit H5File(const fs::path& path) : out_(path), path_(path) {
-    file_ = H5Fcreate(out_.path().c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-    if (file_ < 0) throw std::runtime_error(path.string() + ": cannot create HDF5 file");
-  }
-  H5File(const H5File&) = delete;
-  H5File& operator=(const H5File&) = delete;
-  ~H5File() { close(); }
-  /// Closes the file and renames it onto its final name (without it the temporary is removed).
-  void commit() {
-    close();
-    out_.commit();
-  }
-  /// Group at an absolute path ("/" = root), parents created as needed.
-  hid_t group(const std::string& name) {
-    if (name == "/" || name.empty()) return file_;
-    for (const auto& [n, id] : groups_) {
-      if (n == name) return id;
-    }
-    const auto slash = name.rfind('/');
-    const hid_t parent = group(slash == 0 ? "/" : name.substr(0, slash));
-    const hid_t g = H5Gcreate2(parent, name.substr(slash + 1).c_str(), H5P_DEFAULT, H5P_DEFAULT,
-                               H5P_DEFAULT);
-    check(g, name);
-    groups_.emplace_back(name, g);
-    return g;
-  }
-  void doubles(const std::string& g, const std::string& name, const double* data, hsize_t rows,
-               hsize_t cols = 0) {
-    write(g, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, data, rows, cols);
-  }
-  void bytes(const std::string& g, const std::string& name, const std::uint8_t* data, hsize_t rows,
-             hsize_t cols = 0) {
-    write(g, name, H5T_STD_U8LE, H5T_NATIVE_UINT8, data, rows, cols);
-  }
-  void attr(const std::string& g, const char* name, double v) {
-    const hid_t space = H5Screate(H5S_SCALAR);
-    const hid_t a = H5Acreate2(group(g), name, H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT);
-    check(a, g + "@" + name);
-    check(H5Awrite(a, H5T_NATIVE_DOUBLE, &v), g + "@" + name);
-    H5Aclose(a);
-    H5Sclose(space);
-  }
-  void attr(const std::string& g, const char* name, const std::string& v) {
-    const hid_t type = H5Tcopy(H5T_C_S1);
-    H5Tset_size(type, H5T_VARIABLE);
-    H5Tset_cset(type, H5T_CSET_UTF8);
-    const hid_t space = H5Screate(H5S_SCALAR);
-    const hid_t a = H5Acreate2(group(g), name, type, space, H5P_DEFAULT, H5P_DEFAULT);
-    check(a, g + "@" + name);
-    const char* p = v.c_str();
-    check(H5Awrite(a, type, &p), g + "@" + name);
-    H5Aclose(a);
-    H5Sclose(space);
-    H5Tclose(type);
-  }
-
- private:
-  void check(long long status, const std::string& what) const {
-    if (status < 0) throw std::runtime_error(fmt::format("{}: HDF5 error writing {}", path_.string(), what));
-  }
-  void write(const std::string& g, const std::string& name, hid_t file_type, hid_t mem_type,
-             const void* data, hsize_t rows, hsize_t cols) {
-    const hsize_t dims[2] = {rows, cols};
-    const hid_t space = H5Screate_simple(cols == 0 ? 1 : 2, dims, nullptr);
-    const hid_t set =
-        H5Dcreate2(group(g), name.c_str(), file_type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    check(set, g + "/" + name);
-    if (rows > 0) check(H5Dwrite(set, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), g + "/" + name);
-    H5Dclose(set);
-    H5Sclose(space);
-  }
-  void close() {
-    for (auto it = groups_.rbegin(); it != groups_.rend(); ++it) H5Gclose(it->second);
-    groups_.clear();
-    if (file_ >= 0) H5Fclose(file_);
-    file_ = -1;
-  }
-  smoothsim::io::AtomicFile out_;
-  fs::path path_;
-  hid_t file_ = -1;
-  std::vector<std::pair<std::string, hid_t>> groups_;
-};
-
-void writeSurface(H5File& h5, const std::string& g, const metrology::Surface& s) {
+void writeSurface(H5Writer& h5, const std::string& g, const metrology::Surface& s) {
   const auto ny = static_cast<hsize_t>(s.ny()), nx = static_cast<hsize_t>(s.nx());
   h5.doubles(g, "height_m", s.height_m.data(), ny, nx);
   std::vector<std::uint8_t> valid(ny * nx);
@@ -125,7 +37,7 @@ void writeSurface(H5File& h5, const std::string& g, const metrology::Surface& s)
   h5.attr(g, "y0_m", s.y0_m);
 }
 
-void writePsd(H5File& h5, const std::string& g, const metrology::Evaluation& e) {
+void writePsd(H5Writer& h5, const std::string& g, const metrology::Evaluation& e) {
   if (!e.psd) return;
   const auto n = static_cast<hsize_t>(e.psd->frequency_cpm.size());
   h5.doubles(g, "frequency_cpm", e.psd->frequency_cpm.data(), n);
@@ -200,7 +112,7 @@ std::vector<double> toVector(const Eigen::VectorXd& v, double scale, bool skip_f
 
 void writeExperimentsH5(const std::vector<ExperimentResult>& results, const json& summary,
                         const fs::path& path) {
-  H5File h5(path);
+  H5Writer h5(path);
   h5.attr("/", "git_revision", std::string(kGitRevision));
   h5.attr("/", "fidelity", textOr(summary, "fidelity"));
   h5.attr("/", "summary_json", summary.dump());
