@@ -1,6 +1,6 @@
 #pragma once
 // Ceres Solver as a peer of our identifiers (issue 9, "our LM/CILM vs Ceres on the identical
-// calibration problem"): the residual r(x) and the analytic Jacobian of an
+// calibration problem"): the residual r(x) and the analytic Jacobian of a
 // calibration::IdentificationProblem wrapped as ceres::CostFunctions over one parameter block x
 // (the problem's free vector, paper sign, SI units), so both sides minimise the same function
 // from the same start. Used by bench/ceres_bench.cpp and tests/calibration/ceres_agreement_test.cpp.
@@ -90,7 +90,6 @@ struct CeresRun {
   int successful_steps = 0;   ///< accepted steps (iteration 0 not counted)
   int jacobian_evaluations = 0;
   int residual_evaluations = 0;
-  double time_s = 0.0;        ///< Ceres' total_time_in_seconds
   bool usable = false;        ///< termination CONVERGENCE or NO_CONVERGENCE
   std::string report;         ///< BriefReport()
 };
@@ -166,7 +165,6 @@ inline CeresRun solveWithCeres(const calibration::IdentificationProblem& problem
   run.successful_steps = s.num_successful_steps - 1;  // Ceres counts iteration 0 as one
   run.jacobian_evaluations = s.num_jacobian_evaluations;
   run.residual_evaluations = s.num_residual_evaluations;
-  run.time_s = s.total_time_in_seconds;
   run.usable = s.IsSolutionUsable();
   run.report = s.BriefReport();
   return run;
