@@ -39,6 +39,11 @@ int main(int argc, char** argv) {
                        "Print the version and the git revision it was built from");
   app.require_subcommand(1);
   app.fallthrough(false);
+  app.footer(
+      "Exit codes: 0 success; 1 input rejected or I/O failed (missing/malformed file, NaN, "
+      "out-of-range value, unknown key); 2 command-line usage (unknown/missing option, bad "
+      "option value, existing output without --force); 3 negative outcome (ik without a "
+      "solution, check beyond tolerance); 130/143 interrupted. Errors are one line on stderr.");
 
   // Subcommands are registered here, in pipeline order (see experiments/commands.hpp).
   smoothsim::cli::addFkCommand(app);
