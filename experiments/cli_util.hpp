@@ -41,7 +41,7 @@ class OutcomeFailure : public std::runtime_error {
 };
 
 /// Validator for options stored as unsigned integers (seeds): rejects a leading '-', which
-/// CLI11 2.1 would silently convert to 2^64 - n ("--seed -5" must not mean seed 18446744073709551611).
+/// CLI11 2.1 silently converts to 2^64 - n ("--seed -5" must not mean 18446744073709551611).
 CLI::Validator nonNegativeInteger();
 
 /// Adds `--force` to `cmd` (overwrite an existing output directory or file).

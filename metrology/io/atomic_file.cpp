@@ -114,6 +114,10 @@ void AtomicFile::commit() {
   if (!fs::is_regular_file(temp_path_, ec)) {
     throw std::runtime_error("writing " + final_path_.string() + " produced no file");
   }
+  // A replaced file keeps its permission bits (a config rewritten by `experiment fit`, a
+  // group-writable results file); a new one gets the umask's, as any created file.
+  const fs::file_status previous = fs::status(final_path_, ec);
+  if (!ec && fs::is_regular_file(previous)) fs::permissions(temp_path_, previous.permissions(), ec);
   fsyncPath(temp_path_, false);
   fs::rename(temp_path_, final_path_, ec);
   if (ec) {

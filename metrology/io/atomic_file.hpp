@@ -31,10 +31,11 @@ std::filesystem::path temporaryPathFor(const std::filesystem::path& final_path);
 
 /// One output file being written. The writer writes to path() (the temporary name; the file is
 /// not created here — H5Fcreate, cv::imwrite, std::ofstream and fopen create it themselves);
-/// commit() fsyncs it, renames it onto final_path() (replacing an existing file atomically) and
-/// fsyncs the directory. Destroyed without commit() (an exception, an early return), it removes
-/// the temporary file and the final file is untouched. While it is alive, the temporary name is
-/// registered for removal by the interrupt cleanup (installInterruptCleanup()).
+/// commit() fsyncs it, renames it onto final_path() (replacing an existing file atomically; the
+/// replaced file's permission bits are kept) and fsyncs the directory. Destroyed without
+/// commit() (an exception, an early return), it removes the temporary file and the final file is
+/// untouched. While it is alive, the temporary name is registered for removal by the interrupt
+/// cleanup (installInterruptCleanup()).
 class AtomicFile {
  public:
   explicit AtomicFile(std::filesystem::path final_path);

@@ -104,6 +104,13 @@ TEST_CASE("Atomic file: an existing final file is untouched when the writer thro
   CHECK(old_line == "old,1");
   CHECK(readText(final_path) == "new,2\n");
   CHECK(entries(dir) == std::vector<std::string>{"psd.csv"});
+
+  // The replacement keeps the replaced file's permission bits.
+  const auto mode = fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read;
+  fs::permissions(final_path, mode);
+  writeTextAtomically(final_path, "new,3\n");
+  CHECK(fs::status(final_path).permissions() == mode);
+  CHECK(readText(final_path) == "new,3\n");
 }
 
 TEST_CASE("Atomic file: destroyed without commit (early return) removes the temporary") {
