@@ -157,9 +157,10 @@ ModelFile modelFromJson(const json& j, const std::string& source) {
   if (!j.is_object() || j.value("format", "") != kFormat) {
     throw std::invalid_argument(fmt::format("{}: not a smoothsim model file (key 'format' must be '{}')", source, kFormat));
   }
-  const int version = at(j, "format_version", "", source).get<int>();
+  // Compared as JSON: get<int>() of a number like 1e30 would be undefined behaviour.
+  const json& version = at(j, "format_version", "", source);
   if (version != kFormatVersion) {
-    throw std::invalid_argument(fmt::format("{}: format_version {} (this build reads {})", source, version, kFormatVersion));
+    throw std::invalid_argument(fmt::format("{}: format_version {} (this build reads {})", source, version.dump(), kFormatVersion));
   }
   ModelFile f;
   f.robot = at(j, "robot", "", source).get<std::string>();
