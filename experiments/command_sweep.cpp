@@ -42,7 +42,7 @@ std::pair<std::size_t, std::size_t> parseShard(const std::string& text) {
   char slash = 0, extra = 0;
   if (std::sscanf(text.c_str(), "%zu%c%zu%c", &i, &slash, &n, &extra) != 3 || slash != '/' ||
       n == 0 || i >= n || text.find('-') != std::string::npos) {
-    throw std::invalid_argument("--shard '" + text + "': expected i/n with 0 <= i < n (e.g. 0/4)");
+    throw UsageError("--shard '" + text + "': expected i/n with 0 <= i < n (e.g. 0/4)");
   }
   return {i, n};
 }
@@ -65,7 +65,7 @@ std::vector<std::size_t> casesToRun(const SweepSpec& spec, const fs::path& dir,
     }
   }
   if (!stale.empty() && !force) {
-    throw std::invalid_argument(fmt::format(
+    throw UsageError(fmt::format(
         "{}: the result of case {}{} was computed from other inputs ({} or {} changed since); "
         "rerun with --force to recompute, or use another --out",
         sweepCasePath(dir, spec.cases.front()).parent_path().string(), stale.front(),
@@ -115,14 +115,14 @@ void sweepCommand(const SweepArgs& a) {
   std::size_t done = 0;
   std::optional<std::pair<std::size_t, std::size_t>> shard;
   try {
-    if (a.threads < 1) throw std::invalid_argument(fmt::format("--threads {}: expected >= 1", a.threads));
+    if (a.threads < 1) throw UsageError(fmt::format("--threads {}: expected >= 1", a.threads));
     if (!a.shard.empty()) shard = parseShard(a.shard);
-    if (a.assemble && shard) throw std::invalid_argument("--assemble and --shard exclude each other");
+    if (a.assemble && shard) throw UsageError("--assemble and --shard exclude each other");
     spec = loadSweep(a.config, a.quick);
     if (!a.assemble) {
       if (fs::exists(dir) && !fs::is_empty(dir) && !fs::exists(dir / "cases") && !a.force) {
-        throw std::invalid_argument(dir.string() + ": exists and is not a sweep's output folder "
-                                    "(no cases/); use --force to write into it, or another --out");
+        throw UsageError(dir.string() + ": exists and is not a sweep's output folder "
+                         "(no cases/); use --force to write into it, or another --out");
       }
       todo = casesToRun(spec, dir, shard, a.force, &done);
       fs::create_directories(dir / "cases");
@@ -172,13 +172,15 @@ void addSweepCommand(CLI::App& app) {
   auto args = std::make_shared<SweepArgs>();
   CLI::App* cmd = app.add_subcommand(
       "sweep",
-      "Parameter sweep over any keys of an experiment config (grid or list of cases), on threads "
-      "and MPI ranks (mpirun -np N smoothsim sweep ...: rank 0 hands out cases and works too). "
-      "Each case is written to DIR/cases/<case-id>.json as it finishes (atomically); a rerun "
-      "skips finished cases (resume after a crash or a cancelled job). At the end the table "
-      "DIR/results.csv and DIR/results.h5 (one row per case and group: PV/rms initial and final "
-      "[nm], reduction vs BC, e_n rms [mm], time_s) is assembled from the case files.");
+      "Parameter sweep over any keys of an experiment config (grid or list of cases) on threads "
+      "and MPI ranks; one result file per case, resumable; table DIR/results.csv + .h5");
   cmd->footer(
+      "Runs on --threads N in one process, or under mpirun -np N (rank 0 hands out the cases\n"
+      "dynamically and works too; MPI is initialized only under an MPI launcher). Each case is\n"
+      "written to DIR/cases/<case-id>.json as it finishes (temporary name, fsync, rename); a\n"
+      "rerun skips finished cases (resume after a crash or a cancelled job). At the end the table\n"
+      "DIR/results.csv and DIR/results.h5 (one row per case and group: PV/rms initial and final\n"
+      "[nm], reduction vs BC, e_n rms [mm], time_s) is assembled from the case files.\n\n"
       "Sweep file (TOML; example experiments/configs/sweep_example.toml):\n"
       "  [sweep]\n"
       "  base = \"exp3.toml\"          # experiment config, relative to the sweep file\n"

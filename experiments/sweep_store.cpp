@@ -48,10 +48,16 @@ void h5Check(long long status, const fs::path& path, const std::string& what) {
   if (status < 0) throw std::runtime_error(fmt::format("{}: HDF5 error writing {}", path.string(), what));
 }
 
+/// Variable-length UTF-8 string type.
+hid_t h5TextType() {
+  const hid_t type = H5Tcopy(H5T_C_S1);
+  H5Tset_size(type, H5T_VARIABLE);
+  H5Tset_cset(type, H5T_CSET_UTF8);
+  return type;
+}
+
 void h5TextAttribute(hid_t object, const char* name, const std::string& value, const fs::path& path) {
-  const H5Id type{H5Tcopy(H5T_C_S1), H5Tclose};
-  H5Tset_size(type.id, H5T_VARIABLE);
-  H5Tset_cset(type.id, H5T_CSET_UTF8);
+  const H5Id type{h5TextType(), H5Tclose};
   const H5Id space{H5Screate(H5S_SCALAR), H5Sclose};
   const H5Id a{H5Acreate2(object, name, type.id, space.id, H5P_DEFAULT, H5P_DEFAULT), H5Aclose};
   h5Check(a.id, path, name);
@@ -99,9 +105,7 @@ void writeH5(const SweepSpec& spec, const SweepTable& table, const fs::path& fil
         text[r] = sweepCell(table.rows[r][c]);
         ptr[r] = text[r].c_str();
       }
-      const H5Id type{H5Tcopy(H5T_C_S1), H5Tclose};
-      H5Tset_size(type.id, H5T_VARIABLE);
-      H5Tset_cset(type.id, H5T_CSET_UTF8);
+      const H5Id type{h5TextType(), H5Tclose};
       const H5Id d{H5Dcreate2(g.id, name.c_str(), type.id, space.id, H5P_DEFAULT, H5P_DEFAULT,
                               H5P_DEFAULT),
                    H5Dclose};
