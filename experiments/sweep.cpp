@@ -43,13 +43,22 @@ void flatten(toml::table& table, const std::string& prefix,
   }
 }
 
-/// flatten() in the order of the sweep file (source line), not toml++'s key order.
-std::vector<std::pair<std::string, toml::node*>> leavesInFileOrder(toml::table& table) {
+/// flatten() in the order of the sweep file (source line), not toml++'s key order. A key given
+/// twice ("a.b" quoted and a.b nested) is an error naming `where`.
+std::vector<std::pair<std::string, toml::node*>> leavesInFileOrder(toml::table& table,
+                                                                   const std::string& where) {
   std::vector<std::pair<std::string, toml::node*>> leaves;
   flatten(table, "", &leaves);
   std::stable_sort(leaves.begin(), leaves.end(), [](const auto& a, const auto& b) {
     return a.second->source().begin.line < b.second->source().begin.line;
   });
+  std::set<std::string> seen;
+  for (const auto& [key, node] : leaves) {
+    if (!seen.insert(key).second) {
+      throw std::invalid_argument(fmt::format("{}: key '{}' (line {}) is given twice", where, key,
+                                              node->source().begin.line));
+    }
+  }
   return leaves;
 }
 
@@ -72,15 +81,14 @@ json toJson(const toml::node& node) {
   return tomlText(node);  // dates, times, tables
 }
 
-/// Keys that --quick replaces by its [quick] section (effectiveConfig), and the key to sweep
-/// instead.
+/// Keys that --quick replaces (effectiveConfig), and what to do instead.
 const std::map<std::string, std::string>& quickReplaced() {
   static const std::map<std::string, std::string> k{
-      {"process.passes", "quick.passes"},
-      {"process.step_mm", "quick.step_mm"},
-      {"surface.spacing_mm", "quick.spacing_mm"},
-      {"calibration.poses", "quick.calibration_poses"},
-      {"engine.fft_measure", "(none: --quick plans with FFTW_ESTIMATE)"}};
+      {"process.passes", "its [quick] section replaces it; sweep quick.passes"},
+      {"process.step_mm", "its [quick] section replaces it; sweep quick.step_mm"},
+      {"surface.spacing_mm", "its [quick] section replaces it; sweep quick.spacing_mm"},
+      {"calibration.poses", "its [quick] section replaces it; sweep quick.calibration_poses"},
+      {"engine.fft_measure", "--quick always plans with FFTW_ESTIMATE"}};
   return k;
 }
 
@@ -286,7 +294,8 @@ SweepSpec loadSweep(const std::string& path, bool quick) {
                        n.source().begin.line);
   };
   if (grid) {
-    const std::vector<std::pair<std::string, toml::node*>> leaves = leavesInFileOrder(*grid);
+    const std::vector<std::pair<std::string, toml::node*>> leaves =
+        leavesInFileOrder(*grid, path + ": [grid]");
     std::vector<std::size_t> sizes;
     for (const auto& [key, node] : leaves) {
       const toml::array* values = node->as_array();
@@ -323,7 +332,8 @@ SweepSpec loadSweep(const std::string& path, bool quick) {
     for (std::size_t e = 0; e < list->size(); ++e) {
       toml::table* t = list->get(e)->as_table();
       if (!t) throw std::invalid_argument(fmt::format("{}: [[case]] {} is not a table", path, e + 1));
-      const std::vector<std::pair<std::string, toml::node*>> leaves = leavesInFileOrder(*t);
+      const std::vector<std::pair<std::string, toml::node*>> leaves =
+          leavesInFileOrder(*t, fmt::format("{}: [[case]] {}", path, e + 1));
       if (leaves.empty()) throw std::invalid_argument(fmt::format("{}: [[case]] {} sets no key", path, e + 1));
       std::vector<SweepOverride> o;
       for (const auto& [key, node] : leaves) {
@@ -341,8 +351,7 @@ SweepSpec loadSweep(const std::string& path, bool quick) {
     for (const SweepOverride& o : overrides) {
       const auto replaced = quickReplaced().find(o.key);
       if (quick && replaced != quickReplaced().end()) {
-        throw std::invalid_argument(o.where + ": has no effect with --quick (its [quick] "
-                                              "section replaces it; sweep " + replaced->second + ")");
+        throw std::invalid_argument(o.where + ": has no effect with --quick (" + replaced->second + ")");
       }
       if (!quick && o.key.rfind("quick.", 0) == 0) {
         throw std::invalid_argument(o.where + ": has no effect without --quick");

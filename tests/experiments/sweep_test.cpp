@@ -175,6 +175,8 @@ TEST_CASE("Bad sweep files fail with one line naming the file, the key and its l
   check("[grid]\n\"tool.pad_diameter_mm\" = [20]\n[[case]]\n\"tool.pad_diameter_mm\" = 20\n",
         "either [grid] or [[case]]");
   check("", "nothing to sweep");
+  check("[grid]\n\"tool.pad_diameter_mm\" = [20]\ntool.pad_diameter_mm = [30]\n",
+        "[grid]: key 'tool.pad_diameter_mm' (line 5) is given twice");
   check("groups = [\"M9\"]\n[grid]\n\"tool.pad_diameter_mm\" = [20]\n",
         "'M9' is not a [[group]]");
   CHECK_THAT(errorOf(s.write("bad.toml", "[sweep]\nbase = \"exp3.toml\"\nbogus = 1\n")),
