@@ -132,19 +132,19 @@ int mpiEqualsOneProcess(const Setup& s) {
   const std::string one = s.reference();
   check(!one.empty() && std::count(one.begin(), one.end(), '\n') == 1 + 4 * 2,
         "one-process table: header + 4 cases x 2 groups");
-  // Under ./run.sh sanitize: OpenMPI's own allocations at MPI_Init are never freed (not ours);
-  // LeakSanitizer is told so, every other finding stays fatal. No effect in a normal build.
-  const fs::path suppressions = s.work / "lsan_mpi.supp";
-  std::ofstream(suppressions) << "leak:libmpi.so\nleak:libopen-pal.so\nleak:libopen-rte.so\n"
-                                 "leak:libhwloc.so\nleak:libevent\nleak:libpmix.so\nleak:mca_\n";
-  const char* lsan = std::getenv("LSAN_OPTIONS");
-  ::setenv("LSAN_OPTIONS",
-           ((lsan ? std::string(lsan) + ":" : std::string()) + "suppressions=" + suppressions.string())
-               .c_str(),
-           1);
+  // Under ./run.sh sanitize: OpenMPI's MCA components (dlopen'ed, unloaded at MPI_Finalize)
+  // leave allocations LeakSanitizer cannot even attribute (frames in unloaded modules), so leak
+  // checking is off for the MPI ranks only; every other ASan/UBSan check stays fatal, and the
+  // one-process runs keep leak checking. No effect in a normal build.
+  const char* asan = std::getenv("ASAN_OPTIONS");
+  const bool had_asan = asan != nullptr;
+  const std::string asan_before = asan ? asan : "";
+  ::setenv("ASAN_OPTIONS", (had_asan ? asan_before + ":" : std::string()).append("detect_leaks=0").c_str(), 1);
   std::vector<std::string> mpi{s.mpirun, "--allow-run-as-root", "--oversubscribe", "-np", "2"};
   for (const std::string& a : s.sweepArgs(s.work / "mpi")) mpi.push_back(a);
   check(run(mpi, s.work / "mpi.log") == 0, "mpirun -np 2 smoothsim sweep exits 0");
+  if (had_asan) ::setenv("ASAN_OPTIONS", asan_before.c_str(), 1);
+  else ::unsetenv("ASAN_OPTIONS");
   const std::string log = readText(s.work / "mpi.log");
   check(log.find("on 2 rank(s)") != std::string::npos, "the sweep ran on 2 ranks");
   check(tableWithoutTiming(s.work / "mpi") == one, "MPI table == one-process table");
