@@ -209,8 +209,12 @@ toml::table parseTomlText(const std::string& text, const std::string& source) {
   try {
     return toml::parse(text, source);
   } catch (const toml::parse_error& e) {
-    throw std::runtime_error(fmt::format("{}: line {}: {}", source, e.source().begin.line,
-                                         e.description()));
+    // toml++ quotes the offending character, which may be a line break: escape it (one line).
+    std::string what;
+    for (const char c : e.description()) {
+      what += c == '\n' ? "\\n" : c == '\r' ? "\\r" : std::string(1, c);
+    }
+    throw std::runtime_error(fmt::format("{}: line {}: {}", source, e.source().begin.line, what));
   }
 }
 
