@@ -30,9 +30,10 @@ if(SMOOTHSIM_SANITIZE OR SMOOTHSIM_FUZZ)
   add_link_options(${SMOOTHSIM_SANITIZER_FLAGS})
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
     # Under ASan GCC 12 warns maybe-uninitialized inside libstdc++ (std::regex, std::function)
-    # and stringop-overflow on vector::resize(size() - k) (a memset bound of 2^64 - k on a path
-    # the instrumentation invents): false positives; the normal build keeps both warnings.
-    add_compile_options(-Wno-maybe-uninitialized -Wno-stringop-overflow)
+    # and stringop-overflow / array-bounds on vector::resize(size() - k) (a memset bound of
+    # 2^64 - k on a path the instrumentation invents): false positives; the normal build keeps
+    # these warnings.
+    add_compile_options(-Wno-maybe-uninitialized -Wno-stringop-overflow -Wno-array-bounds)
   endif()
   if(SMOOTHSIM_FUZZ)
     add_compile_options(-fsanitize=fuzzer-no-link)  # coverage for libFuzzer in every library
