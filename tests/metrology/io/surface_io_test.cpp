@@ -554,3 +554,68 @@ TEST_CASE("Format chosen by extension") {
   CHECK(formatFromExtension("b.h5") == SurfaceFormat::kSurfaceH5);
   CHECK_THROWS_AS(formatFromExtension("b.tiff"), std::invalid_argument);
 }
+
+// --- fuzz regressions (tests/fuzz/regressions/: the inputs as found; here the same defects) -----
+
+TEST_CASE("Fuzz regressions: headers that would break the Surface invariants or memory bounds") {
+  const auto dir = scratchDir("fuzz_regressions");
+  SECTION("GSF: XReal that underflows dx to 0, XOffset that overflows the extent") {
+    const auto gsf = [&](const std::string& name, const std::string& keys) {
+      std::string text = "Gwyddion Simple Field 1.0\nXRes = 2\nYRes = 2\n" + keys;
+      text.append(4 - text.size() % 4, '\0');
+      text.append(16, '\0');  // four float32 zeros
+      writeText(dir / name, text);
+      return dir / name;
+    };
+    for (const auto& path : {gsf("tiny.gsf", "XReal = 5e-324\n"),
+                             gsf("far.gsf", "XReal = 1e308\nXOffset = 1.7e308\n")}) {
+      checkOneLineError(runtimeErrorOf([&] { (void)readGsf(path); }), path,
+                        "beyond the double range");
+    }
+  }
+  SECTION(".datx: a lateral resolution whose extent overflows") {
+    DatxSpec spec;
+    spec.dx_m = 1.7e308;
+    writeDatx(dir / "huge_dx.datx", spec);
+    checkOneLineError(runtimeErrorOf([&] { (void)readZygoDatx(dir / "huge_dx.datx"); }),
+                      dir / "huge_dx.datx", "with a finite extent");
+  }
+  SECTION("HDF5: a declared 16384 x 16384 dataset that was never written is not allocated") {
+    const auto path = dir / "unwritten.h5";
+    const hid_t file = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    const hsize_t dims[2] = {16384, 16384};
+    const hid_t space = H5Screate_simple(2, dims, nullptr);
+    for (const char* name : {"/height_m", "/valid"}) {
+      H5Dclose(H5Dcreate2(file, name, H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT,
+                          H5P_DEFAULT));
+    }
+    H5Sclose(space);
+    H5Fclose(file);
+    CHECK(std::filesystem::file_size(path) < 10000);
+    checkOneLineError(runtimeErrorOf([&] { (void)readSurfaceH5(path); }), path,
+                      "unwritten or truncated data");
+  }
+  SECTION("HDF5: heights stored under invalid pixels (NaN, any value) are read as 0") {
+    Surface s = makeCenteredSurface(3, 2, 1e-3, 1e-3);
+    s.height_m << 1e-9, 2e-9, 3e-9, 4e-9, 5e-9, 6e-9;
+    const auto path = dir / "nan_under_mask.h5";
+    writeSurfaceH5(s, path, {});
+    {  // overwrite two heights and mark them invalid, as another writer might
+      const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+      const double heights[6] = {1e-9, std::nan(""), 3e-9, 4e-9, 5e-9, 7.0};
+      const std::uint8_t valid[6] = {1, 0, 1, 1, 1, 0};
+      const hid_t h = H5Dopen2(file, "/height_m", H5P_DEFAULT);
+      H5Dwrite(h, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, heights);
+      H5Dclose(h);
+      const hid_t v = H5Dopen2(file, "/valid", H5P_DEFAULT);
+      H5Dwrite(v, H5T_NATIVE_UINT8, H5S_ALL, H5S_ALL, H5P_DEFAULT, valid);
+      H5Dclose(v);
+      H5Fclose(file);
+    }
+    const Surface r = readSurfaceH5(path);
+    CHECK(r.validCount() == 4);
+    CHECK(r.height_m(0, 1) == 0.0);
+    CHECK(r.height_m(1, 2) == 0.0);
+    CHECK(r.height_m(1, 1) == 5e-9);
+  }
+}
