@@ -7,7 +7,7 @@
 // datasets (paths, element types, shapes, values) and attributes (names, types, shapes, values),
 // drawn mostly from the names the reader looks for. The reader then meets every combination of
 // present/missing/mistyped/mis-shaped objects its format allows. An input that starts with the
-// signature is written as is (raw HDF5 bytes, e.g. the seed files).
+// signature is written as is (raw HDF5 bytes, e.g. the regression inputs).
 //
 // Recipe grammar (every read past the end yields 0, so any byte string is a recipe):
 //   objects := count (1 + byte % 4) × { path, element kind, shape, values, attributes }
