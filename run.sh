@@ -60,6 +60,8 @@ build() {
 sanitizer_environment() {
   export ASAN_OPTIONS=${ASAN_OPTIONS:-halt_on_error=1:abort_on_error=1:detect_leaks=1:detect_stack_use_after_return=1:check_initialization_order=1:strict_init_order=1}
   export UBSAN_OPTIONS=${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}
+  # Third-party process-lifetime caches (fontconfig) are not leaks of ours: tests/sanitizers/.
+  export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/tests/sanitizers/lsan.supp:print_suppressions=0}
 }
 
 # The unit tests under ASan + UBSan (gcc, -O1 with asserts on, no benchmarks). Not run here:
