@@ -4,13 +4,26 @@
 #include <cstring>
 #include <fstream>
 #include <stdexcept>
+#include <string>
 
 #include <fmt/format.h>
 
 namespace smoothsim::metrology::io::detail {
 
 void fail(const std::filesystem::path& path, std::string_view what) {
-  throw std::runtime_error(fmt::format("{}: {}", path.string(), what));
+  // `what` may quote text from the file (a unit, a name): control characters are escaped as
+  // \xNN so the error stays one line (fuzz finding: a .datx unit "DF\n\n").
+  std::string line;
+  line.reserve(what.size());
+  for (const char c : what) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u < 0x20 || u == 0x7f) {
+      line += fmt::format("\\x{:02x}", u);
+    } else {
+      line += c;
+    }
+  }
+  throw std::runtime_error(fmt::format("{}: {}", path.string(), line));
 }
 
 std::vector<std::uint8_t> readFileBytes(const std::filesystem::path& path) {

@@ -15,7 +15,8 @@ namespace smoothsim::metrology::io::detail {
 /// Reads the whole file into memory. Throws std::runtime_error("<path>: cannot open ...").
 std::vector<std::uint8_t> readFileBytes(const std::filesystem::path& path);
 
-/// Throws std::runtime_error("<path>: <what>") — the one-line error of every reader.
+/// Throws std::runtime_error("<path>: <what>") — the one-line error of every reader (control
+/// characters in `what`, e.g. quoted from the file, are escaped as \xNN).
 [[noreturn]] void fail(const std::filesystem::path& path, std::string_view what);
 
 /// A view on a byte buffer with big- and little-endian accessors at absolute offsets.
