@@ -108,7 +108,8 @@ run_fuzz() {
     fi
     mkdir -p "$dir/corpus/$name"
     log "fuzz_$name: fuzzing for $seconds s"
-    if ! "$bin" -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=10 -print_final_stats=1 \
+    # -seed=1: the same mutation sequence every run, so a CI failure reproduces.
+    if ! "$bin" -seed=1 -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=10 -print_final_stats=1 \
         -artifact_prefix="$dir/artifacts/$name-" "$dir/corpus/$name" "tests/fuzz/corpus/$name" \
         >"$dir/artifacts/$name.log" 2>&1; then
       tail -n 40 "$dir/artifacts/$name.log" >&2
