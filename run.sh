@@ -135,8 +135,8 @@ run_fuzz() {
 run_experiments() {
   local bin="$BUILD_DIR/bin/smoothsim" start=$SECONDS
   mkdir -p out
-  log "Experiments I-III (default fidelity) -> out/experiments"
-  "$bin" experiment run all --force --out out/experiments   # reruns replace the outputs
+  log "Experiments I-III (default fidelity, height references nominal and touch_off) -> out/experiments"
+  "$bin" experiment run all --height-reference both --force --out out/experiments   # reruns replace the outputs
   log "calibration comparison -> out/calibration"
   "$bin" experiment calibration --force --out out/calibration
   log "done in $((SECONDS - start)) s; open out/experiments/report/index.html"

@@ -14,34 +14,34 @@ set(MPI_CXX_SKIP_MPICXX ON)
 find_package(MPI REQUIRED COMPONENTS CXX)
 find_package(Threads REQUIRED)
 
-add_library(smoothsim_experiments STATIC
-  lib/simulate_config.cpp lib/pipeline.cpp lib/fit.cpp lib/sweep.cpp lib/sweep_runner.cpp
-  lib/utc_now.cpp lib/groups.cpp)
-target_include_directories(smoothsim_experiments PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(smoothsim_experiments
-  PUBLIC smoothsim::kinematics smoothsim::metrology smoothsim::calibration smoothsim::toolpath
-         smoothsim::removal tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
-  PRIVATE smoothsim::git_revision fmt::fmt MPI::MPI_CXX Threads::Threads smoothsim_warnings)
+smoothsim_module(NAME experiments
+  SOURCES lib/config_keys.cpp lib/config_key_table.cpp lib/simulate_config.cpp lib/pipeline.cpp
+          lib/fit.cpp lib/sweep.cpp lib/sweep_runner.cpp lib/utc_now.cpp lib/groups.cpp
+          lib/realisations.cpp lib/paper_metrology.cpp lib/parameter_table.cpp lib/budget.cpp
+  PUBLIC_DEPS smoothsim::kinematics smoothsim::metrology smoothsim::calibration smoothsim::toolpath
+              smoothsim::removal tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
+  PRIVATE_DEPS smoothsim::git_revision fmt::fmt MPI::MPI_CXX Threads::Threads)
 
-add_library(smoothsim_experiments_io STATIC
-  io/h5_writer.cpp io/summary.cpp io/report.cpp io/sweep_store.cpp io/toolpath_h5.cpp
-  io/toolpath_figures.cpp io/calibration_output.cpp)
-target_link_libraries(smoothsim_experiments_io
-  PUBLIC smoothsim_experiments
-  PRIVATE smoothsim::metrology_io smoothsim::common_io smoothsim::git_revision PkgConfig::HDF5
-          ${OpenCV_LIBS} fmt::fmt smoothsim_warnings)
+smoothsim_module(NAME experiments_io
+  SOURCES io/h5_writer.cpp io/summary.cpp io/report.cpp io/report_figure.cpp io/sweep_store.cpp
+          io/toolpath_h5.cpp io/toolpath_figures.cpp io/toolpath_summary.cpp
+          io/calibration_output.cpp
+          io/realisation_store.cpp io/realisation_report.cpp io/measure_output.cpp
+          io/budget_report.cpp
+  PUBLIC_DEPS smoothsim::experiments
+  PRIVATE_DEPS smoothsim::metrology_io smoothsim::common_io smoothsim::git_revision PkgConfig::HDF5
+               ${OpenCV_LIBS} fmt::fmt)
 
-add_library(smoothsim_cli STATIC
-  cli/cli_util.cpp cli/options.cpp
-  cli/command_calibrate.cpp cli/command_check.cpp cli/command_evaluate.cpp
-  cli/command_experiment_calibration.cpp cli/command_experiment_fit.cpp
-  cli/command_experiment_run.cpp cli/command_kinematics.cpp cli/command_measure.cpp
-  cli/command_simulate.cpp cli/command_sweep.cpp cli/command_toolpath.cpp)
-target_link_libraries(smoothsim_cli
-  PUBLIC CLI11::CLI11 smoothsim_experiments_io
-  PRIVATE smoothsim::calibration_io smoothsim::metrology_io smoothsim::common_io
-          smoothsim::git_revision PkgConfig::HDF5 ${OpenCV_LIBS} fmt::fmt smoothsim_warnings)
+smoothsim_module(NAME cli
+  SOURCES cli/cli_util.cpp cli/options.cpp
+          cli/command_calibrate.cpp cli/command_check.cpp cli/command_evaluate.cpp
+          cli/command_experiment_calibration.cpp cli/command_experiment_fit.cpp
+          cli/command_experiment_run.cpp cli/command_kinematics.cpp cli/command_measure.cpp
+          cli/command_simulate.cpp cli/command_sweep.cpp cli/command_toolpath.cpp cli/realisations_run.cpp
+  PUBLIC_DEPS CLI11::CLI11 smoothsim::experiments_io
+  PRIVATE_DEPS smoothsim::calibration_io smoothsim::metrology_io smoothsim::common_io
+               smoothsim::git_revision PkgConfig::HDF5 ${OpenCV_LIBS} fmt::fmt)
 
 add_executable(smoothsim cli/main.cpp cli/allocation.cpp)
-target_link_libraries(smoothsim PRIVATE smoothsim_cli smoothsim::common_io smoothsim::git_revision
+target_link_libraries(smoothsim PRIVATE smoothsim::cli smoothsim::common_io smoothsim::git_revision
                       fmt::fmt smoothsim_warnings)

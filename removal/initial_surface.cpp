@@ -1,10 +1,13 @@
 #include "removal/initial_surface.hpp"
 
 #include <cmath>
+#include <cstddef>
+#include <new>
 #include <stdexcept>
 
 #include <fmt/format.h>
 
+#include "common/allocation_failure.hpp"
 #include "common/random.hpp"
 #include "common/units.hpp"
 #include "metrology/fft.hpp"
@@ -83,7 +86,8 @@ bool InitialSurfaceSpec::IsValid(std::string* error) const {
   if (!(background.exponent >= 0 && background.exponent <= 6)) {
     return fail(fmt::format("background.exponent: {} outside [0, 6]", background.exponent));
   }
-  if (!(background.min_period_m > 2 * spacing_m)) {
+  // The background's periods bound the spacing only when there is a background.
+  if (background.rms_m > 0.0 && !(background.min_period_m > 2 * spacing_m)) {
     return fail(fmt::format("background.min_period_m: {} must exceed 2 × spacing = {}",
                             background.min_period_m, 2 * spacing_m));
   }
@@ -114,18 +118,31 @@ double rippleHeight(const RippleSpec& r, double x_m, double y_m) {
   return 0.0;
 }
 
+metrology::Surface partGrid(double part_diameter_m, double spacing_m) {
+  auto n = static_cast<Eigen::Index>(std::ceil(part_diameter_m / spacing_m)) + 1;
+  if (n % 2 == 0) ++n;
+  metrology::Surface s;
+  try {
+    s = metrology::makeCenteredSurface(n, n, spacing_m, spacing_m);
+  } catch (const std::bad_alloc&) {  // Eigen throws a plain bad_alloc: name the size (heights first)
+    throw common::AllocationFailure(static_cast<std::size_t>(n) * static_cast<std::size_t>(n) *
+                                    sizeof(double));
+  }
+  const double radius = 0.5 * part_diameter_m;
+  for (Eigen::Index iy = 0; iy < n; ++iy) {
+    for (Eigen::Index ix = 0; ix < n; ++ix) s.valid(iy, ix) = std::hypot(s.x(ix), s.y(iy)) <= radius;
+  }
+  return s;
+}
+
 metrology::Surface makeInitialSurface(const InitialSurfaceSpec& spec) {
   std::string error;
   if (!spec.IsValid(&error)) throw std::invalid_argument("makeInitialSurface: " + error);
-  auto n = static_cast<Eigen::Index>(std::ceil(spec.part_diameter_m / spec.spacing_m)) + 1;
-  if (n % 2 == 0) ++n;
-  metrology::Surface s = metrology::makeCenteredSurface(n, n, spec.spacing_m, spec.spacing_m);
-  const double radius = 0.5 * spec.part_diameter_m;
+  metrology::Surface s = partGrid(spec.part_diameter_m, spec.spacing_m);
+  const Eigen::Index n = s.nx();
   for (Eigen::Index iy = 0; iy < n; ++iy) {
     for (Eigen::Index ix = 0; ix < n; ++ix) {
-      const double x = s.x(ix), y = s.y(iy);
-      s.valid(iy, ix) = std::hypot(x, y) <= radius;
-      if (s.valid(iy, ix)) s.height_m(iy, ix) = rippleHeight(spec.ripple, x, y);
+      if (s.valid(iy, ix)) s.height_m(iy, ix) = rippleHeight(spec.ripple, s.x(ix), s.y(iy));
     }
   }
   const BackgroundSpec& b = spec.background;

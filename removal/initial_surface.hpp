@@ -32,18 +32,22 @@ struct RippleSpec {
 struct BackgroundSpec {
   double rms_m = 0.0;              ///< rms [m], ≥ 0 (0 = none)
   double exponent = 2.0;           ///< PSD slope β, [0, 6]
-  double min_period_m = 1e-3;      ///< shortest period [m], > 2·spacing
+  double min_period_m = 1e-3;      ///< shortest period [m], > 2·spacing (when rms_m > 0)
   double max_period_m = 30e-3;     ///< longest period [m], > min_period
   std::uint64_t seed = 1;
 };
+
+/// The default largest simulated grid [pixels]: 2^24 (InitialSurfaceSpec::max_grid_pixels).
+inline constexpr std::uint64_t kDefaultMaxGridPixels = std::uint64_t{1} << 24;
 
 struct InitialSurfaceSpec {
   double part_diameter_m = 150e-3;  ///< the masked part (circle) [m], > 0
   double spacing_m = 0.2e-3;        ///< grid spacing [m], (0, part_diameter/8]
   /// The largest grid the spacing may ask for [pixels], checked before anything is allocated:
   /// n² with n = ⌈D/spacing⌉ + 1. Default 2^24 (4096²: 128 MiB per grid of doubles; the engines
-  /// hold a few such grids), ≈ Φ150 at 0.037 mm. Raise it for a finer run on a larger machine.
-  std::uint64_t max_grid_pixels = std::uint64_t{1} << 24;
+  /// hold a few such grids), ≈ Φ150 at 0.037 mm. Raise it for a finer run on a larger machine
+  /// (the CLI's --max-grid-pixels).
+  std::uint64_t max_grid_pixels = kDefaultMaxGridPixels;
   RippleSpec ripple;
   BackgroundSpec background;
 
@@ -57,8 +61,13 @@ struct InitialSurfaceSpec {
 };
 
 /// The surface: n × n pixels, n = ⌈D/spacing⌉ + 1 (odd), centred on the origin, valid where
-/// r ≤ D/2, heights 0 outside. Throws std::invalid_argument if !spec.IsValid.
+/// r ≤ D/2, heights 0 outside. Throws std::invalid_argument if !spec.IsValid, and
+/// common::AllocationFailure (the bytes of the height grid) if the grid cannot be allocated.
 metrology::Surface makeInitialSurface(const InitialSurfaceSpec& spec);
+
+/// The part's grid with zero heights: n × n pixels, n = ⌈D/spacing⌉ + 1 (odd), centred on the
+/// origin, valid where r ≤ D/2 (the grid of makeInitialSurface; the caller checks the sizes).
+metrology::Surface partGrid(double part_diameter_m, double spacing_m);
 
 /// The ripple term alone at (x, y) [m].
 double rippleHeight(const RippleSpec& ripple, double x_m, double y_m);

@@ -61,7 +61,7 @@ TouchOff touchOff(const Asphere& asphere, const Eigen::Vector2d& xy_m, const Pat
                   const Execution& executed_path, const Placement& placement,
                   const kinematics::RobotModel& controller,
                   const kinematics::RobotModel* identified, const kinematics::PerturbedRobot& robot,
-                  const ExecutionOptions& options, std::string_view where = "touch_off_xy_mm");
+                  const ExecutionOptions& options, std::string_view where = "touch-off point");
 
 /// Index of the path point whose (x, y) is nearest to xy_m (ties: the first). Precondition: the
 /// path is not empty.

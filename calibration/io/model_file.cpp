@@ -15,6 +15,7 @@
 #include <fmt/format.h>
 
 #include "common/io/atomic_file.hpp"
+#include "common/units.hpp"
 
 namespace smoothsim::calibration::io {
 namespace km = kinematics;
@@ -24,7 +25,7 @@ namespace {
 
 constexpr const char* kFormat = "smoothsim-identified-model";
 constexpr int kFormatVersion = 1;
-constexpr double kDeg = M_PI / 180.0;
+using common::kDeg;
 constexpr const char* kDerivedViewNote =
     "The SI values (si, translation_m, rotation_matrix, flange_p_smr_m, terms) are the model. "
     "joints[] (mm, deg), translation_mm, rotation_xyz_euler_deg, flange_p_smr_mm and deviation "

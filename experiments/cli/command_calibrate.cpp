@@ -99,6 +99,7 @@ void run(const CalibrateArgs& a) {
   o.huber_threshold_m = a.huber_mm * 1e-3;
   o.seed = a.seed;
   o.max_iterations = a.max_iterations;
+  o.registration.source = fmt::format("{}", fmt::join(a.data, ", "));  // named in its errors
 
   json out = {{"robot", a.robot}, {"method", o.method}, {"terms", cal::toString(o.terms)},
               {"huber_mm", a.huber_mm}, {"seed", a.seed}, {"measurements", all.size()}};
@@ -221,34 +222,27 @@ void addCalibrateCommand(CLI::App& app) {
       "prints the identifiability analysis (rank, condition, observability O1, fixed/merged "
       "parameters and why), identifies frames + robot errors jointly, writes a model file (JSON).",
       run);
-  cmd->add_option("--robot", args->robot, "Nominal robot preset (irb120, tx200)")->capture_default_str();
-  cmd->add_option("--data", args->data,
-                  "Data set CSV; repeat for several reflectors (reflector = order of --data unless the "
-                  "file has an smr column)")
-      ->required();
-  cmd->add_option("--method", args->method,
-                  "Identifier: cilm, ilm, lm, ipso, ga-msaa, ekf-qibas (every one runs on every data set "
-                  "and term set)")
-      ->capture_default_str();
-  cmd->add_option("--terms", args->terms,
-                  "Model terms: frames (base + reflectors on the nominal DH), geometric (+ DH errors, "
-                  "Hayati beta on joint 2), geometric+compliance (+ gravity compliance of J2/J3), "
-                  "geometric+compliance+gain (+ joint transmission-ratio errors)")
-      ->capture_default_str();
-  cmd->add_option("--huber-mm", args->huber_mm, "Huber threshold [mm] for a robust fit (IRLS); 0 = least squares")
-      ->capture_default_str();
-  cmd->add_option("--out", args->out,
-                  "Write the identified model to this JSON file (must be new, or --force)");
+  addRobotOption(cmd, args->robot, "Nominal robot preset");
+  addRequiredOption(cmd, "--data", args->data,
+                    "Data set CSV; repeat for several reflectors (reflector = order of --data unless "
+                    "the file has an smr column)");
+  addDefaultedOption(cmd, "--method", args->method,
+                     "Identifier: cilm, ilm, lm, ipso, ga-msaa, ekf-qibas (every one runs on every "
+                     "data set and term set)");
+  addDefaultedOption(cmd, "--terms", args->terms,
+                     "Model terms: frames (base + reflectors on the nominal DH), geometric (+ DH "
+                     "errors, Hayati beta on joint 2), geometric+compliance (+ gravity compliance of "
+                     "J2/J3), geometric+compliance+gain (+ joint transmission-ratio errors)");
+  addDefaultedOption(cmd, "--huber-mm", args->huber_mm,
+                     "Huber threshold [mm] for a robust fit (IRLS); 0 = least squares");
+  addOutOption(cmd, args->out, "Write the identified model to this JSON file (must be new, or --force)");
   addForceFlag(cmd, args->force);
   addJsonFlag(cmd, args->json_output);
   cmd->add_option("--cv", args->cv, "K-fold cross-validation over poses (K >= 2): prints held-out RMSE");
-  cmd->add_option("--seed", args->seed, "Seed of the fold shuffle and the stochastic identifiers")
-      ->capture_default_str()
-      ->check(nonNegativeInteger());
-  cmd->add_option("--max-iterations", args->max_iterations,
-                  "Identifier iterations (0 = method default; GA-MSAA keeps its GA share, "
-                  "EKF-QIBAS needs >= 2)")
-      ->capture_default_str();
+  addSeedOption(cmd, args->seed, "Seed of the fold shuffle and the stochastic identifiers");
+  addDefaultedOption(cmd, "--max-iterations", args->max_iterations,
+                     "Identifier iterations (0 = method default; GA-MSAA keeps its GA share, "
+                     "EKF-QIBAS needs >= 2)");
 }
 
 }  // namespace smoothsim::cli

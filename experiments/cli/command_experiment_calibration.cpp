@@ -21,6 +21,7 @@
 #include "experiments/cli/options.hpp"
 #include "experiments/io/calibration_output.hpp"
 #include "experiments/lib/paper.hpp"
+#include "experiments/lib/parameter_table.hpp"
 #include "common/io/atomic_file.hpp"
 #include "smoothsim/git_revision.hpp"
 
@@ -46,10 +47,6 @@ struct Settings {
   bool force = false;
 };
 
-// ---- helpers ---------------------------------------------------------------------------------
-// Value of a free parameter in display units: mm for lengths, deg for angles.
-double display(double value, bool length) { return displayValue(value, length); }
-
 json statsJson(const cal::MethodStats& s) {
   return {{"rmse_mm_mean", s.rmse_m.mean * kMmPerM}, {"rmse_mm_std", s.rmse_m.std * kMmPerM},
           {"mean_mm_mean", s.mean_m.mean * kMmPerM}, {"mean_mm_std", s.mean_m.std * kMmPerM},
@@ -58,43 +55,6 @@ json statsJson(const cal::MethodStats& s) {
           {"iterations_std", s.iterations_to_converge.std},
           {"iterations_run_mean", s.iterations.mean},
           {"time_s_mean", s.time_s.mean},            {"time_s_std", s.time_s.std}};
-}
-
-// Mean and std over cases of the identified value and of the recovery error, per free parameter
-// (cases share the free set: the same mask on samples of the same workspace).
-struct ParameterRow {
-  std::string name;
-  bool length = false;
-  double truth = 0, mean = 0, std = 0, error_mean = 0, error_rms = 0;
-};
-
-std::vector<ParameterRow> parameterTable(const cal::ComparisonResult& r, std::size_t method,
-                                         const cal::CalibrationProblem& reference) {
-  std::vector<ParameterRow> rows;
-  const auto& first = r.cases.front();
-  const std::size_t n = first.parameter_names.size();
-  for (std::size_t k = 0; k < n; ++k) {
-    ParameterRow row;
-    row.name = first.parameter_names[k];
-    row.length = reference.isLength(static_cast<int>(k));
-    std::vector<double> v, e;
-    for (const auto& c : r.cases) {
-      if (c.parameter_names != first.parameter_names) continue;
-      v.push_back(c.methods[method].x[static_cast<Eigen::Index>(k)]);
-      e.push_back(c.methods[method].combination_error[static_cast<Eigen::Index>(k)]);
-      row.truth = c.true_combinations[static_cast<Eigen::Index>(k)];
-    }
-    for (double a : v) row.mean += a / static_cast<double>(v.size());
-    for (double a : v) row.std += (a - row.mean) * (a - row.mean);
-    row.std = v.size() > 1 ? std::sqrt(row.std / static_cast<double>(v.size() - 1)) : 0.0;
-    for (double a : e) {
-      row.error_mean += a / static_cast<double>(e.size());
-      row.error_rms += a * a / static_cast<double>(e.size());
-    }
-    row.error_rms = std::sqrt(row.error_rms);
-    rows.push_back(row);
-  }
-  return rows;
 }
 
 void run(const Settings& st) {
@@ -179,10 +139,10 @@ void run(const Settings& st) {
     json rows = json::array();
     for (const auto& row : parameterTable(r, m, reference)) {
       const char* unit = row.length ? "mm" : "deg";
-      rows.push_back({{"name", row.name}, {"unit", unit}, {"true", display(row.truth, row.length)},
-                      {"identified_mean", display(row.mean, row.length)},
-                      {"identified_std", display(row.std, row.length)},
-                      {"recovery_error_rms", display(row.error_rms, row.length)}});
+      rows.push_back({{"name", row.name}, {"unit", unit}, {"true", displayValue(row.truth, row.length)},
+                      {"identified_mean", displayValue(row.mean, row.length)},
+                      {"identified_std", displayValue(row.std, row.length)},
+                      {"recovery_error_rms", displayValue(row.error_rms, row.length)}});
     }
     table4[r.methods[m].method] = rows;
   }
@@ -196,7 +156,7 @@ void run(const Settings& st) {
                        {st.scenario, st.scenario_seed, st.seed, st.cases, st.samples_per_case},
                        scenario, r, reference);
     writeCalibrationFigures(dir, r);
-    std::fprintf(stderr, "[calibration] wrote %s/{calibration.json, calibration.h5, *.png}\n",
+    std::fprintf(stderr, "[calibration] wrote %s/{calibration.json, calibration.h5, *.png, *.svg, *.csv}\n",
                  st.out.c_str());
   }
   if (st.json) {
@@ -241,9 +201,9 @@ void run(const Settings& st) {
               "rms error");
   for (const auto& row : parameterTable(r, cilm, reference)) {
     std::printf("%-14s %6s %12.5f %12.5f %10.5f %12.5f\n", row.name.c_str(),
-                row.length ? "mm" : "deg", display(row.truth, row.length),
-                display(row.mean, row.length), display(row.std, row.length),
-                display(row.error_rms, row.length));
+                row.length ? "mm" : "deg", displayValue(row.truth, row.length),
+                displayValue(row.mean, row.length), displayValue(row.std, row.length),
+                displayValue(row.error_rms, row.length));
   }
   std::printf("\nwall time %.1f s\n", wall);
 }
@@ -264,15 +224,15 @@ void addExperimentCalibrationCommand(CLI::App& experiment) {
   cmd->add_option("--samples-per-case", settings->samples_per_case,
                   "Samples per case, split 80/20 (paper: 150)")
       ->check(CLI::Range(5, 1500));
-  cmd->add_option("--seed", settings->seed, "Seed of the case draws and the stochastic identifiers")
-      ->check(nonNegativeInteger());
+  addSeedOption(cmd, settings->seed, "Seed of the case draws and the stochastic identifiers");
   cmd->add_option("--scenario-seed", settings->scenario_seed,
                   "Seed of the simulated robot errors, poses and tracker noise")
       ->check(nonNegativeInteger());
-  cmd->add_option("--scenario", settings->scenario, "Simulated scenario: paper_tx200 or geometric_only")
-      ->check(CLI::IsMember({"paper_tx200", "geometric_only"}));
-  cmd->add_option("--out", settings->out,
-                  "Output directory for calibration.json/.h5 and PNGs (new or empty, or --force)");
+  addChoiceOption(cmd, "--scenario", settings->scenario,
+                  "Simulated scenario: paper_tx200 or geometric_only",
+                  {"paper_tx200", "geometric_only"});
+  addOutOption(cmd, settings->out,
+               "Output directory for calibration.json/.h5 and PNGs (new or empty, or --force)");
   addForceFlag(cmd, settings->force);
   addJsonFlag(cmd, settings->json);
 }

@@ -31,6 +31,7 @@ struct FitArgs {
   std::vector<std::string> configs;
   std::vector<std::string> parameters;
   int max_evaluations = FitOptions{}.max_evaluations;
+  std::string height_reference = "both";  // nominal, touch_off or both
   bool quick = false;
   bool dry_run = false;
   bool quiet = false;
@@ -65,6 +66,7 @@ nlohmann::json fitJson(const FitResult& f, const std::string& file, bool written
           {"objective", f.best.objective},
           {"evaluations", f.history.size()},
           {"fidelity", f.quick ? "quick" : "default"},
+          {"height_reference", toolpath::heightReferenceName(f.height_reference)},
           {"time_s", f.time_s},
           {"history", history}};
 }
@@ -83,8 +85,15 @@ void fitCommand(const FitArgs& a) {
   const ProgressFn progress = stderrProgress(a.quiet);
   RunOptions run;
   run.quick = a.quick;
+  std::vector<toolpath::HeightReference> references{toolpath::HeightReference::kNominal,
+                                                    toolpath::HeightReference::kTouchOff};
+  if (a.height_reference != "both") {
+    references = {toolpath::parseHeightReference(a.height_reference, "--height-reference")};
+  }
   nlohmann::json all = nlohmann::json::array();
-  for (std::size_t i = 0; i < configs.size(); ++i) {
+  for (std::size_t n = 0; n < configs.size() * references.size(); ++n) {
+    const std::size_t i = n / references.size();
+    run.height_reference = references[n % references.size()];
     const FitResult fit = fitBaseline(configs[i], run, options, progress);
     clearProgress(progress);
     if (write) {
@@ -124,6 +133,10 @@ void addExperimentFitCommand(CLI::App& experiment) {
                   "log), tool.nominal_compression_mm (box 0.2..20 mm). Default: both");
   cmd->add_option("--max-evaluations", args->max_evaluations,
                   "Removal runs per experiment at most, 3..1000 (default 40)");
+  cmd->add_option("--height-reference", args->height_reference,
+                  "Fit BC under this tool-height reference: nominal, touch_off or both (default; "
+                  "each stored as [fit.<reference>], the config's own also in its key lines)")
+      ->check(CLI::IsMember({"nominal", "touch_off", "both"}));
   cmd->add_flag("--quick", args->quick,
                 "Fit at the --quick fidelity ([quick] of each config); never written");
   cmd->add_flag("--dry-run", args->dry_run, "Print the fit, do not write the config");

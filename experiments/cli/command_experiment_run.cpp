@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 
+#include <chrono>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
@@ -15,6 +16,8 @@
 #include "experiments/cli/cli_util.hpp"
 #include "experiments/cli/commands.hpp"
 #include "experiments/cli/options.hpp"
+#include "experiments/cli/realisations_run.hpp"
+#include "experiments/io/realisation_report.hpp"
 #include "experiments/io/report.hpp"
 #include "experiments/io/summary.hpp"
 #include "experiments/lib/pipeline.hpp"
@@ -34,7 +37,19 @@ struct RunArgs {
   bool json = false;
   bool force = false;
   std::optional<std::uint64_t> seed;  // replaces every seed when given
+  int realisations = 0;               // --realisations N (0: not given, a plain run)
+  int threads = 1;                    // with --realisations
+  std::uint64_t max_grid_pixels = removal::kDefaultMaxGridPixels;
+  std::string height_reference;       // nominal, touch_off or both; empty: each config's own
+  bool budget = false;
 };
+
+/// The references of --height-reference ("both": nominal, then touch_off); none = the config's.
+std::vector<toolpath::HeightReference> references(const std::string& choice) {
+  if (choice == "both") return {toolpath::HeightReference::kNominal, toolpath::HeightReference::kTouchOff};
+  if (choice.empty()) return {};
+  return {toolpath::parseHeightReference(choice, "--height-reference")};
+}
 
 void runCommand(const RunArgs& a) {
   const std::vector<std::string> files =
@@ -43,14 +58,38 @@ void runCommand(const RunArgs& a) {
   RunOptions run;
   run.quick = a.quick;
   run.seed = a.seed;
+  run.budget = a.budget;
+  const std::vector<toolpath::HeightReference> chosen = references(a.height_reference);
 
-  std::vector<ExperimentConfig> configs;
-  for (const std::string& f : files) configs.push_back(loadExperimentConfig(f));  // fail early
-  const OutputDirectory output(a.out_dir, a.force);  // locked for the run
+  std::unique_ptr<OutputDirectory> output;
+  const auto t0 = std::chrono::steady_clock::now();
   std::vector<ExperimentResult> results;
-  for (const ExperimentConfig& c : configs) results.push_back(runExperiment(c, run, progress));
-
-  const nlohmann::json summary = summaryJson(results, a.quick);
+  nlohmann::json summary;
+  if (a.realisations > 0) {
+    if (chosen.size() > 1) {
+      throw std::invalid_argument(
+          "--realisations with --height-reference both: run one reference at a time");
+    }
+    if (!chosen.empty()) run.height_reference = chosen.front();
+    std::optional<std::vector<ExperimentResult>> plain = runWithRealisations(
+        {a.realisations, a.threads, a.quiet, a.force, a.out_dir, a.max_grid_pixels}, files, run,
+        &output, &summary);
+    if (!plain) return;  // an MPI rank > 0: rank 0 writes
+    results = std::move(*plain);
+  } else {
+    std::vector<ExperimentConfig> configs;
+    for (const std::string& f : files) {
+      configs.push_back(loadExperimentConfig(f, a.max_grid_pixels));  // fail early
+    }
+    output = std::make_unique<OutputDirectory>(a.out_dir, a.force);  // locked for the run
+    for (const ExperimentConfig& c : configs) {
+      const auto under = runExperimentUnder(
+          c, run, chosen.empty() ? std::vector{c.height_reference} : chosen, progress);
+      results.insert(results.end(), under.begin(), under.end());
+    }
+    summary = summaryJson(results, a.quick);
+  }
+  const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const std::string summary_path = a.out_dir + "/summary.json";
   smoothsim::io::writeTextAtomically(summary_path, summary.dump(2) + "\n");
   if (progress) progress("writing experiments.h5 and the report");
@@ -62,9 +101,7 @@ void runCommand(const RunArgs& a) {
     std::printf("%s\n", summary.dump(2).c_str());
     return;
   }
-  std::printf("%s", summaryTable(summary).c_str());
-  double total = 0;
-  for (const auto& r : results) total += r.time_s;
+  std::printf("%s%s", summaryTable(summary).c_str(), realisationTable(summary).c_str());
   std::printf("wrote %s, %s (%.1f s)\nreport: %s\n", summary_path.c_str(), h5_path.c_str(),
               total, page.string().c_str());
 }
@@ -89,11 +126,22 @@ void addExperimentRunCommand(CLI::App& experiment) {
   cmd->add_option("--config", args->configs,
                   "Run these config files instead (repeatable; overrides the experiment name)");
   cmd->add_flag("--quick", args->quick,
-                "Small grid, few passes, fewer calibration poses ([quick] of each config)");
+                "Coarser grid and dwell step ([quick] of each config); the same passes and calibration poses");
   cmd->add_option("--seed", args->seed,
                   "Replace every seed (scenario; group g's surface gets seed+1+g), an integer "
                   ">= 0")
       ->check(nonNegativeInteger());
+  addRealisationOptions(cmd, args->realisations, args->threads);
+  addMaxGridPixelsOption(cmd, args->max_grid_pixels);
+  cmd->add_option("--height-reference", args->height_reference,
+                  "How the tool height is set (replaces [process] height_reference): nominal "
+                  "(part placed by the nominal model, the paper), touch_off (the normal error at "
+                  "[process] touch_off_x_mm, touch_off_y_mm is taken off every dwell point) or both (every "
+                  "group under each; calibration and execution shared)")
+      ->check(CLI::IsMember({"nominal", "touch_off", "both"}));
+  cmd->add_flag("--budget", args->budget,
+                "Error budget: rerun each group's removal without each component of its path "
+                "error (ideal, no_normal_offset, no_normal_variation, no_lateral, no_tilt)");
   addQuietFlag(cmd, args->quiet);
   addJsonFlag(cmd, args->json);
 }

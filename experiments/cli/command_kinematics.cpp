@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "common/units.hpp"
 #include "experiments/cli/cli_util.hpp"
 #include "experiments/cli/commands.hpp"
 #include "experiments/cli/options.hpp"
@@ -24,7 +25,7 @@ namespace {
 namespace kin = smoothsim::kinematics;
 using nlohmann::json;
 
-constexpr double kDeg = M_PI / 180.0;
+using common::kDeg;
 constexpr const char* kConvention =
     "Orientation: R = Rz(rz)*Ry(ry)*Rx(rx), degrees (roll about x, then pitch about y, then yaw "
     "about z, all about the fixed world axes). Positions in mm in the robot base frame (presets "
@@ -221,10 +222,8 @@ void addFkCommand(CLI::App& app) {
       std::string("Forward kinematics: tool pose of a preset robot at given joint angles.\n") +
           kConvention,
       runFk);
-  cmd->add_option("--robot", settings->robot, "Robot preset")
-      ->check(CLI::IsMember({"tx200", "irb120"}))
-      ->capture_default_str();
-  cmd->add_option("--joints-deg", settings->joints_deg, "Joint angles q1,...,q6 [deg]")->required();
+  addRobotOption(cmd, settings->robot);
+  addRequiredOption(cmd, "--joints-deg", settings->joints_deg, "Joint angles q1,...,q6 [deg]");
   addJsonFlag(cmd, settings->json);
 }
 
@@ -236,15 +235,12 @@ void addIkCommand(CLI::App& app) {
                   "unreachable or out-of-limits target is reported and exits non-zero).\n") +
           kConvention,
       runIk);
-  cmd->add_option("--robot", settings->robot, "Robot preset")
-      ->check(CLI::IsMember({"tx200", "irb120"}))
-      ->capture_default_str();
-  cmd->add_option("--pose-mm-deg", settings->pose_mm_deg,
-                  "Target tool pose x,y,z [mm], rx,ry,rz [deg] (R = Rz(rz)*Ry(ry)*Rx(rx))")
-      ->required();
-  cmd->add_option("--reference-deg", settings->reference_deg,
-                  "Reference configuration q1,...,q6 [deg]: the solution nearest to it is chosen")
-      ->capture_default_str();
+  addRobotOption(cmd, settings->robot);
+  addRequiredOption(cmd, "--pose-mm-deg", settings->pose_mm_deg,
+                    "Target tool pose x,y,z [mm], rx,ry,rz [deg] (R = Rz(rz)*Ry(ry)*Rx(rx))");
+  addDefaultedOption(cmd, "--reference-deg", settings->reference_deg,
+                     "Reference configuration q1,...,q6 [deg]: the solution nearest to it is "
+                     "chosen");
   cmd->add_flag("--all", settings->all, "Also list every closed-form solution within the limits");
   addJsonFlag(cmd, settings->json);
 }

@@ -4,10 +4,9 @@
 
 #include <fmt/format.h>
 
-#include <chrono>
+#include <array>
 #include <cstdint>
 #include <cstdio>
-#include <ctime>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -18,11 +17,9 @@
 #include "experiments/cli/cli_util.hpp"
 #include "experiments/cli/commands.hpp"
 #include "experiments/cli/options.hpp"
-#include "experiments/lib/utc_now.hpp"
+#include "experiments/io/measure_output.hpp"
+#include "experiments/lib/paper_metrology.hpp"
 #include "metrology/evaluate.hpp"
-#include "metrology/io/map_png.hpp"
-#include "metrology/io/plot.hpp"
-#include "metrology/io/psd_csv.hpp"
 #include "metrology/io/surface_io.hpp"
 #include "smoothsim/git_revision.hpp"
 
@@ -53,114 +50,43 @@ struct MeasureSettings {
   std::string out;
 };
 
-/// The files `measure --out DIR` writes: <stem>_map.png, _psd.csv, _psd.png, _surface.h5.
-std::vector<fs::path> outputFiles(const MeasureSettings& s) {
-  const std::string stem = fs::path(s.file).stem().string();
-  std::vector<fs::path> files;
-  for (const char* suffix : {"_map.png", "_psd.csv", "_psd.png", "_surface.h5"}) {
-    files.push_back(fs::path(s.out) / (stem + suffix));
-  }
-  return files;
-}
-
+/// The paper's metrology (paper_metrology.hpp) with the flags' changes: terms, band, aperture,
+/// PVr, and the PSD (source and window) when files are written.
 mt::EvaluateOptions evaluateOptions(const MeasureSettings& s, bool want_psd) {
-  mt::EvaluateOptions o;
-  o.remove_terms = mt::fringeTermsByName(s.remove);
-  if (s.no_filter) {
-    o.bandpass = std::nullopt;
-  } else {
-    const std::vector<double> band = parseDoubleList(s.band_mm, "--band-mm", 2);
-    if (!(band[0] > 0.0 && band[1] > band[0])) {
+  std::optional<std::array<double, 2>> band;
+  if (!s.no_filter) {
+    const std::vector<double> b = parseDoubleList(s.band_mm, "--band-mm", 2);
+    if (!(b[0] > 0.0 && b[1] > b[0])) {
       throw std::invalid_argument(fmt::format(
           "--band-mm {}: expected LO,HI wavelengths in mm with 0 < LO < HI", s.band_mm));
     }
-    o.bandpass = mt::BandpassOptions{};
-    o.bandpass->low_wavelength_m = band[0] * 1e-3;
-    o.bandpass->high_wavelength_m = band[1] * 1e-3;
+    band = {b[0], b[1]};
   }
+  mt::ApertureSpec aperture = mt::EvaluateOptions{}.aperture;
   if (s.aperture_diameter_mm) {
     if (!(*s.aperture_diameter_mm > 0.0)) {
       throw std::invalid_argument(fmt::format("--aperture-diameter-mm {}: must be > 0",
                                               *s.aperture_diameter_mm));
     }
-    o.aperture = mt::ApertureSpec::diameter(*s.aperture_diameter_mm * 1e-3);
+    aperture = mt::ApertureSpec::diameter(*s.aperture_diameter_mm * 1e-3);
   } else if (s.aperture_fraction) {
     if (!(*s.aperture_fraction > 0.0 && *s.aperture_fraction <= 1.0)) {
       throw std::invalid_argument(fmt::format("--aperture-fraction {}: must be in (0, 1]",
                                               *s.aperture_fraction));
     }
-    o.aperture = mt::ApertureSpec::fraction(*s.aperture_fraction);
+    aperture = mt::ApertureSpec::fraction(*s.aperture_fraction);
   }
+  mt::PsdOptions psd;
+  if (want_psd) psd.window = mt::windowFromName(s.psd_window);
+  const mt::PsdSource source = !want_psd ? mt::PsdSource::kNone
+                               : s.psd_source == "evaluated" ? mt::PsdSource::kEvaluated
+                                                             : mt::PsdSource::kDetrendedInAperture;
+  mt::EvaluateOptions o = paperMetrology(band, aperture, source, psd);
+  o.remove_terms = mt::fringeTermsByName(s.remove);
   o.compute_pvr = !s.no_pvr;
-  if (want_psd) {
-    o.psd_source = s.psd_source == "evaluated" ? mt::PsdSource::kEvaluated
-                                                : mt::PsdSource::kDetrendedInAperture;
-    o.psd.window = mt::windowFromName(s.psd_window);
-  }
   std::string error;
   if (!o.IsValid(&error)) throw std::invalid_argument("smoothsim measure: " + error);
   return o;
-}
-
-json conventionsJson(const mt::Conventions& c) {
-  return {{"removed", c.removed}, {"filter", c.filter},   {"aperture", c.aperture},
-          {"pv", c.pv},           {"rms", c.rms},         {"pvr", c.pvr},
-          {"psd", c.psd},         {"units", c.units}};
-}
-
-/// Writes the map PNG, the PSD PNG + CSV and the HDF5 copy into `dir`; returns their paths.
-json writeOutputs(const MeasureSettings& s, const mt::EvaluateOptions& options,
-                  const mt::Surface& input, const mt::Evaluation& e, const fs::path& dir) {
-  const std::string stem = fs::path(s.file).stem().string();
-  json outputs;
-
-  const fs::path map_png = dir / (stem + "_map.png");
-  mio::MapPngOptions map;
-  map.title = fmt::format("{}: {} removed, {}", fs::path(s.file).filename().string(),
-                          mt::fringeTermNames(options.remove_terms),
-                          options.bandpass ? fmt::format("band-pass {:g}-{:g} mm",
-                                                         options.bandpass->low_wavelength_m * 1e3,
-                                                         options.bandpass->high_wavelength_m * 1e3)
-                                           : std::string("no filter"));
-  map.pv_m = e.statistics.pv_m;
-  map.rms_m = e.statistics.rms_m;
-  map.annotation_note = fmt::format("(aperture {:.2f} mm, rms = std about mean)",
-                                    e.aperture.outer_diameter_m * 1e3);
-  mio::writeMapPng(mt::restrictToMask(e.evaluated, e.aperture.mask), map_png, map);
-  outputs["map_png"] = map_png.string();
-
-  if (e.psd) {
-    const mt::Psd1d& psd = *e.psd;
-    const fs::path psd_csv = dir / (stem + "_psd.csv");
-    mio::writePsdCsv(psd, psd_csv,
-                     {fmt::format("smoothsim measure {} (git {})", s.file, kGitRevision),
-                      e.conventions.psd, e.conventions.removed, e.conventions.filter,
-                      e.conventions.aperture});
-    outputs["psd_csv"] = psd_csv.string();
-
-    mio::Series series;
-    series.label = fmt::format("{} ({} lines)", s.psd_source, psd.n_lines);
-    for (Eigen::Index k = 0; k < psd.frequency_cpm.size(); ++k) {
-      series.x.push_back(psd.frequency_cpm[k] * 1e-3);  // cycles/m → cycles/mm
-      series.y.push_back(psd.psd_m2m[k] * 1e21);        // m²·m → nm²·mm
-    }
-    mio::LinePlot plot;
-    plot.title = fmt::format("1-D PSD of {}, window {}", fs::path(s.file).filename().string(),
-                             mt::windowName(psd.options.window));
-    plot.x_label = "spatial frequency [cycles/mm]";
-    plot.y_label = "PSD [nm²·mm]";
-    plot.log_x = true;
-    plot.log_y = true;
-    plot.series = {series};
-    const fs::path psd_png = dir / (stem + "_psd.png");
-    mio::writeLinePlotPng(plot, psd_png);
-    outputs["psd_png"] = psd_png.string();
-  }
-
-  const fs::path h5 = dir / (stem + "_surface.h5");
-  mio::writeSurfaceH5(input, h5, {s.file, kGitRevision, utcNow()});
-  outputs["surface_h5"] = h5.string();
-  return outputs;
 }
 
 void printTable(const MeasureSettings& s, const mio::SurfaceFormat format, const mt::Surface& in,
@@ -202,7 +128,7 @@ void runMeasure(const MeasureSettings& s) {
   // must be new (or --force).
   std::optional<OutputDirectory> output;  // shared by several surfaces: locked, not emptied
   if (!s.out.empty()) {
-    for (const fs::path& f : outputFiles(s)) checkOutputFile(f.string(), s.force);
+    for (const fs::path& f : measureOutputFiles(s.file, s.out)) checkOutputFile(f.string(), s.force);
     output.emplace(s.out, s.force, /*must_be_empty=*/false);
   }
   const mio::SurfaceFormat format = mio::formatFromExtension(s.file);
@@ -213,42 +139,13 @@ void runMeasure(const MeasureSettings& s) {
   const mt::Surface input = mio::readSurface(s.file, read);
   const mt::EvaluateOptions options = evaluateOptions(s, !s.out.empty());
   const mt::Evaluation e = evaluateFile(s.file, input, options);
-  const json outputs = s.out.empty() ? json::object() : writeOutputs(s, options, input, e, s.out);
+  const json outputs = s.out.empty() ? json::object() : writeMeasureOutputs(s.file, s.psd_source, options, input, e, s.out);
 
   if (!s.json) {
     printTable(s, format, input, e, outputs);
     return;
   }
-  const mt::Statistics& st = e.statistics;
-  json j;
-  j["file"] = s.file;
-  j["format"] = mio::formatName(format);
-  j["git_revision"] = kGitRevision;
-  j["nx"] = input.nx();
-  j["ny"] = input.ny();
-  j["dx_m"] = input.dx_m;
-  j["dy_m"] = input.dy_m;
-  j["n_invalid_file"] = input.nx() * input.ny() - input.validCount();
-  j["n_valid"] = st.n_valid;
-  j["pv_m"] = st.pv_m;
-  j["rms_m"] = st.rms_m;
-  j["mean_m"] = st.mean_m;
-  j["min_m"] = st.min_m;
-  j["max_m"] = st.max_m;
-  j["pvr_m"] = e.pvr ? json(e.pvr->pvr_m) : json(nullptr);
-  j["removed"] = mt::fringeTermNames(options.remove_terms);
-  j["removed_fringe_terms"] = options.remove_terms;
-  j["band_m"] = options.bandpass ? json::array({options.bandpass->low_wavelength_m,
-                                                options.bandpass->high_wavelength_m})
-                                 : json(nullptr);
-  j["aperture"] = {{"spec", options.aperture.describe()},
-                   {"centre_m", {e.aperture.centre_m.x(), e.aperture.centre_m.y()}},
-                   {"outer_diameter_m", e.aperture.outer_diameter_m},
-                   {"inner_diameter_m", e.aperture.inner_diameter_m},
-                   {"full_diameter_m", e.aperture.full_diameter_m}};
-  j["conventions"] = conventionsJson(e.conventions);
-  j["outputs"] = outputs;
-  printJson(j);
+  printJson(measureJson(s.file, mio::formatName(format), options, input, e, outputs));
 }
 
 }  // namespace
@@ -261,11 +158,10 @@ void addMeasureCommand(CLI::App& app) {
       "mean), mean and PVr inside the aperture. Formats by extension: .dat (MetroPro), .datx "
       "(Zygo), .gsf (Gwyddion), .csv/.xyz/.txt (x y z on a regular grid), .h5 (smoothsim).",
       runMeasure);
-  cmd->add_option("FILE", settings->file, "Surface file to evaluate")->required();
-  cmd->add_option("--remove", settings->remove,
-                  "Fringe Zernike terms removed before filtering: names (piston, tilt, power, "
-                  "astigmatism, coma, spherical), z<j> or 'none'")
-      ->capture_default_str();
+  addRequiredOption(cmd, "FILE", settings->file, "Surface file to evaluate");
+  addDefaultedOption(cmd, "--remove", settings->remove,
+                     "Fringe Zernike terms removed before filtering: names (piston, tilt, power, "
+                     "astigmatism, coma, spherical), z<j> or 'none'");
   auto* diameter = cmd->add_option("--aperture-diameter-mm", settings->aperture_diameter_mm,
                                    "Statistics inside a circle of this diameter [mm], centred on "
                                    "the centroid of the valid pixels");
@@ -273,19 +169,16 @@ void addMeasureCommand(CLI::App& app) {
                                    "Statistics inside this diameter fraction (0, 1] of the full "
                                    "aperture (default 1 = all valid pixels)");
   diameter->excludes(fraction);
-  auto* band = cmd->add_option("--band-mm", settings->band_mm,
-                               "Band-pass LO,HI: wavelengths kept [mm] (paper: 1,10)")
-                   ->capture_default_str();
+  auto* band = addDefaultedOption(cmd, "--band-mm", settings->band_mm,
+                                  "Band-pass LO,HI: wavelengths kept [mm] (paper: 1,10)");
   auto* no_filter = cmd->add_flag("--no-filter", settings->no_filter, "Do not band-pass");
   band->excludes(no_filter);
-  cmd->add_option("--psd-window", settings->psd_window, "PSD window: none, hann, welch")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"none", "hann", "welch"}));
-  cmd->add_option("--psd-source", settings->psd_source,
+  addChoiceOption(cmd, "--psd-window", settings->psd_window, "PSD window: none, hann, welch",
+                  {"none", "hann", "welch"});
+  addChoiceOption(cmd, "--psd-source", settings->psd_source,
                   "PSD of the 'detrended' surface in the aperture or of the band-passed "
-                  "'evaluated' one (with --out)")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"detrended", "evaluated"}));
+                  "'evaluated' one (with --out)",
+                  {"detrended", "evaluated"});
   cmd->add_flag("--no-pvr", settings->no_pvr, "Skip PVr (the 37-term Zernike fit)");
   cmd->add_option("--csv-xy-unit", settings->csv_xy_unit,
                   "Unit of x, y in CSV/xyz: m, mm, um, nm (default: the header's, x_mm ..., "
@@ -299,9 +192,9 @@ void addMeasureCommand(CLI::App& app) {
       ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 40));
   addJsonFlag(cmd, settings->json);
   CLI::Option* out = cmd->add_option("--out", settings->out,
-                  "Directory for <stem>_map.png, <stem>_psd.png, <stem>_psd.csv (cycles/mm, "
-                  "nm²·mm) and <stem>_surface.h5 (created if missing; the four files must be "
-                  "new, or --force)");
+                  "Directory for <stem>_map.png, <stem>_psd.png, <stem>_psd.svg, <stem>_psd.csv "
+                  "(cycles/mm, nm²·mm) and <stem>_surface.h5 (created if missing; the five files "
+                  "must be new, or --force)");
   addForceFlag(cmd, settings->force);
   cmd->callback([settings, out] {
     if (out->count() > 0 && settings->out.empty()) throw UsageError("--out: empty directory name");

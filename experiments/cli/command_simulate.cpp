@@ -136,10 +136,11 @@ struct SimulateSettings {
   std::string out;
   bool json = false;
   bool force = false;
+  std::uint64_t max_grid_pixels = removal::kDefaultMaxGridPixels;
 };
 
 void runSimulate(const SimulateSettings& s) {
-  const SimulateConfig c = parseSimulateConfig(s.config);
+  const SimulateConfig c = parseSimulateConfig(s.config, s.max_grid_pixels);
   std::optional<OutputDirectory> output;  // locked for the run
   if (!s.out.empty()) output.emplace(s.out, s.force);
   const metrology::Surface initial = removal::makeInitialSurface(c.surface);
@@ -208,6 +209,7 @@ void addSimulateCommand(CLI::App& app) {
   cmd->add_option("--out", settings->out,
                   "Output directory (created if missing; must be empty, or --force)");
   addForceFlag(cmd, settings->force);
+  addMaxGridPixelsOption(cmd, settings->max_grid_pixels);
   addJsonFlag(cmd, settings->json);
 }
 

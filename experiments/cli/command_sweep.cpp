@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "common/io/output_dir.hpp"
 #include "experiments/cli/cli_util.hpp"
 #include "experiments/cli/commands.hpp"
 #include "experiments/cli/options.hpp"
@@ -104,7 +105,7 @@ void sweepCommand(const SweepArgs& a) {
     if (!mpi.broadcast(false)) return;  // rank 0 stopped before running (it says why)
     try {
       const SweepSpec spec = loadSweep(a.config, a.quick);
-      runSweepCases(spec, {}, {}, options, mpi);
+      runCases(sweepCaseList(spec), {}, {}, options, mpi);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "smoothsim: error: rank %d: %s\n", mpi.rank(), e.what());
       mpi.abort(1);
@@ -116,6 +117,7 @@ void sweepCommand(const SweepArgs& a) {
   std::vector<std::size_t> todo;
   std::size_t done = 0;
   std::optional<std::pair<std::size_t, std::size_t>> shard;
+  std::optional<smoothsim::io::OutputDirLock> lock;  // a whole sweep owns DIR; a job array's shards share it
   try {
     if (a.threads < 1) throw UsageError(fmt::format("--threads {}: expected >= 1", a.threads));
     if (!a.shard.empty()) shard = parseShard(a.shard);
@@ -126,8 +128,12 @@ void sweepCommand(const SweepArgs& a) {
         throw UsageError(dir.string() + ": exists and is not a sweep's output folder "
                          "(no cases/); use --force to write into it, or another --out");
       }
-      todo = casesToRun(spec, dir, shard, a.force, &done);
       fs::create_directories(dir / "cases");
+      if (!shard) {
+        lock.emplace(dir);  // io::OutputDirBusy (exit 2) while another sweep runs into DIR
+        if (a.force) smoothsim::io::removeStaleTemporaries(dir);
+      }
+      todo = casesToRun(spec, dir, shard, a.force, &done);
     }
   } catch (...) {
     mpi.broadcast(false);  // the other ranks stop too
@@ -142,24 +148,25 @@ void sweepCommand(const SweepArgs& a) {
   options.already_done = done;
   if (!a.quiet) {
     options.log = [](const std::string& line) {
-      std::fprintf(stderr, "%s\n", line.c_str());
+      std::fprintf(stderr, "sweep: %s\n", line.c_str());
       std::fflush(stderr);
     };
     options.log(fmt::format(
-        "sweep: {} cases of {}{}; {} already done (skipped), {} to run on {} rank(s) x {} thread(s)",
+        "{} cases of {}{}; {} already done (skipped), {} to run on {} rank(s) x {} thread(s)",
         spec.cases.size(), spec.base_path,
         shard ? fmt::format(", shard {}", a.shard) : std::string(), done, todo.size(),
         mpi.size(), a.threads));
   }
-  const SweepRunSummary summary = runSweepCases(
-      spec, todo, [&](const SweepCase& c, const nlohmann::json& record) { writeSweepCase(dir, c, record); },
+  const SweepRunSummary summary = runCases(
+      sweepCaseList(spec), todo,
+      [&](std::size_t i, const nlohmann::json& record) { writeSweepCase(dir, spec.cases.at(i), record); },
       options, mpi);
   if (!summary.failures.empty()) {
     throw std::runtime_error(fmt::format(
         "{} of {} cases failed (first: {}); the others are saved, a rerun retries the failed ones",
         summary.failures.size(), todo.size(), summary.failures.front()));
   }
-  if (options.log) options.log(fmt::format("sweep: {} cases run in {:.1f} s", summary.finished, summary.wall_s));
+  if (options.log) options.log(fmt::format("{} cases run in {:.1f} s", summary.finished, summary.wall_s));
   if (shard) {
     std::printf("sweep shard %s: %zu cases run, %zu already done; when every shard is done: "
                 "smoothsim sweep --config %s --out %s --assemble\n",
@@ -201,11 +208,14 @@ void addSweepCommand(CLI::App& app) {
       "calibration.seed; 'group.<name>.<key>' for one [[group]] (group.CILM.method = \"ILM\"),\n"
       "'group.<key>' for every group (group.surface_seed). Unknown keys, wrong types and\n"
       "out-of-range values are errors naming the sweep file, the key and its line. With --quick,\n"
-      "keys that [quick] replaces (process.passes, process.step_mm, surface.spacing_mm,\n"
-      "calibration.poses) are errors: sweep quick.passes etc. instead.\n"
+      "keys that [quick] replaces (process.step_mm, surface.spacing_mm) are errors: sweep\n"
+      "quick.step_mm, quick.spacing_mm instead.\n"
       "Case ids: c<index>-<hash of the case's values>. A stored case whose inputs (the effective\n"
       "config, --quick, the groups) differ from the current ones is an error unless --force.\n"
-      "Job arrays: each task runs --shard i/n (cases with index % n == i); then --assemble.");
+      "Job arrays: each task runs --shard i/n (cases with index % n == i); then --assemble.\n"
+      "A sweep without --shard locks DIR (DIR/.smoothsim.lock): a second one into DIR exits 2\n"
+      "naming the first's process; shards share DIR (each writes only its own case files).\n"
+      "With --force, temporaries a killed sweep left in DIR are removed.");
   cmd->add_option("--config", args->config, "Sweep file (TOML)")->required();
   cmd->add_option("--out", args->out_dir, "Output directory (cases/, results.csv, results.h5)")
       ->required();

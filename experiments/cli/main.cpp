@@ -13,6 +13,7 @@
 #include "experiments/cli/allocation.hpp"
 #include "experiments/cli/cli_util.hpp"
 #include "experiments/cli/commands.hpp"
+#include "common/allocation_failure.hpp"
 #include "common/io/atomic_file.hpp"
 #include "common/io/h5.hpp"
 #include "common/io/output_dir.hpp"
@@ -97,8 +98,9 @@ int main(int argc, char** argv) {
   } catch (const cli::OutcomeFailure& e) {
     std::fprintf(stderr, "smoothsim: %s\n", oneLine(e.what()).c_str());
     return cli::kExitFailed;
-  } catch (const std::bad_alloc&) {
-    const std::size_t bytes = smoothsim::cli::failedAllocationBytes();
+  } catch (const std::bad_alloc& e) {
+    const auto* sized = dynamic_cast<const smoothsim::common::AllocationFailure*>(&e);
+    const std::size_t bytes = sized ? sized->bytes() : smoothsim::cli::failedAllocationBytes();
     if (bytes == 0) {
       std::fprintf(stderr, "smoothsim: error: out of memory\n");
     } else {

@@ -1,8 +1,20 @@
 #include "experiments/cli/options.hpp"
 
+#include <fmt/format.h>
+
 #include "experiments/cli/cli_util.hpp"
+#include "removal/initial_surface.hpp"
 
 namespace smoothsim::cli {
+
+CLI::Option* addChoiceOption(CLI::App* cmd, const std::string& name, std::string& value,
+                             const std::string& help, const std::vector<std::string>& choices) {
+  return addDefaultedOption(cmd, name, value, help)->check(CLI::IsMember(choices));
+}
+
+void addRobotOption(CLI::App* cmd, std::string& robot, const std::string& help) {
+  addChoiceOption(cmd, "--robot", robot, help, {"tx200", "irb120"});
+}
 
 void addOutOption(CLI::App* cmd, std::string& out, const std::string& help) {
   cmd->add_option("--out", out, help);
@@ -14,6 +26,14 @@ void addJsonFlag(CLI::App* cmd, bool& json) {
 
 void addQuietFlag(CLI::App* cmd, bool& quiet) {
   cmd->add_flag("--quiet", quiet, "No progress display on stderr");
+}
+
+void addMaxGridPixelsOption(CLI::App* cmd, std::uint64_t& max_grid_pixels) {
+  cmd->add_option("--max-grid-pixels", max_grid_pixels,
+                  fmt::format("Largest simulated grid [pixels], 1..2^40 (default {} = 2^24, "
+                              "128 MiB per grid; the engines hold a few grids)",
+                              removal::kDefaultMaxGridPixels))
+      ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 40));
 }
 
 void addSeedOption(CLI::App* cmd, std::uint64_t& seed, const std::string& help) {
@@ -31,7 +51,7 @@ void addExperimentConfigOptions(CLI::App* cmd, std::string& config_dir,
   cmd->add_option("--config", configs,
                   "Use these config files instead (repeatable; overrides the experiment name)");
   cmd->add_flag("--quick",
-                quick, "Small grid, few passes, fewer calibration poses ([quick] of each config)");
+                quick, "Coarser grid and dwell step ([quick] of each config); the same passes and calibration poses");
 }
 
 }  // namespace smoothsim::cli

@@ -1,8 +1,9 @@
 #pragma once
 // The option boilerplate every subcommand shares, written once: a subcommand with its arguments
 // struct (kept alive by the callback), and the options of the same meaning in every command
-// (--out, --json, --seed, --quiet, --configs/--config, --quick). --force is addForceFlag
-// (cli_util.hpp).
+// (--out, --json, --seed, --quiet, --robot, --configs/--config, --quick) and the shapes every
+// command uses (an option with its default shown, a required one, a choice). --force is
+// addForceFlag (cli_util.hpp).
 
 #include <cstdint>
 #include <memory>
@@ -31,12 +32,34 @@ Command<Args> addCommand(CLI::App& parent, const std::string& name,
   return {app, args};
 }
 
+/// An option whose default --help shows.
+template <class T>
+CLI::Option* addDefaultedOption(CLI::App* cmd, const std::string& name, T& value,
+                                const std::string& help) {
+  return cmd->add_option(name, value, help)->capture_default_str();
+}
+/// An option that must be given.
+template <class T>
+CLI::Option* addRequiredOption(CLI::App* cmd, const std::string& name, T& value,
+                               const std::string& help) {
+  return cmd->add_option(name, value, help)->required();
+}
+/// A string option with a fixed set of values, its default shown ("--psd-window: hamming not in
+/// {none,hann,welch}").
+CLI::Option* addChoiceOption(CLI::App* cmd, const std::string& name, std::string& value,
+                             const std::string& help, const std::vector<std::string>& choices);
+/// `--robot`: a robot preset (tx200, irb120).
+void addRobotOption(CLI::App* cmd, std::string& robot, const std::string& help = "Robot preset");
+
 /// `--out` (an output directory or file, as `help` says).
 void addOutOption(CLI::App* cmd, std::string& out, const std::string& help);
 /// `--json`: print one JSON object (units in the key names) instead of text.
 void addJsonFlag(CLI::App* cmd, bool& json);
 /// `--quiet`: no progress display on stderr.
 void addQuietFlag(CLI::App* cmd, bool& quiet);
+/// `--max-grid-pixels`: the simulated surface's grid limit, 1..2^40 (removal::
+/// InitialSurfaceSpec::max_grid_pixels, checked with the config before anything is allocated).
+void addMaxGridPixelsOption(CLI::App* cmd, std::uint64_t& max_grid_pixels);
 /// `--seed` (an integer >= 0; `help` says what it seeds), with or without a default.
 void addSeedOption(CLI::App* cmd, std::uint64_t& seed, const std::string& help);
 void addSeedOption(CLI::App* cmd, std::optional<std::uint64_t>& seed, const std::string& help);

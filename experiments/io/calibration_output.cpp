@@ -46,19 +46,19 @@ void writeCalibrationFigures(const fs::path& dir, const cal::ComparisonResult& r
       s.errors.push_back(pick(m).std * unit);
     }
     chart.series.push_back(s);
-    mio::writeBarChartPng(chart, dir / file);
+    mio::writeBarChart(chart, dir / file);
   };
   bars(
-      "rmse_bars.png", "Test RMSE (paper Fig 4a)", "RMSE [mm]",
+      "rmse_bars", "Test RMSE (paper Fig 4a)", "RMSE [mm]",
       [](const cal::MethodStats& s) { return s.rmse_m; }, true, kMmPerM);
   bars(
-      "mean_bars.png", "Test mean error (paper Fig 4b)", "Mean [mm]",
+      "mean_bars", "Test mean error (paper Fig 4b)", "Mean [mm]",
       [](const cal::MethodStats& s) { return s.mean_m; }, true, kMmPerM);
   bars(
-      "max_bars.png", "Test max error (paper Fig 4c)", "Max [mm]",
+      "max_bars", "Test max error (paper Fig 4c)", "Max [mm]",
       [](const cal::MethodStats& s) { return s.max_m; }, true, kMmPerM);
   bars(
-      "time_bars.png", "Identification time (paper Fig 4d)", "time [s]",
+      "time_bars", "Identification time (paper Fig 4d)", "time [s]",
       [](const cal::MethodStats& s) { return s.time_s; }, false, 1.0);
 
   // Convergence curves of case 1 (paper Fig 6): train and test RMSE per iteration.
@@ -78,7 +78,7 @@ void writeCalibrationFigures(const fs::path& dir, const cal::ComparisonResult& r
       }
       plot.series.push_back(s);
     }
-    mio::writeLinePlotPng(plot, dir / (test ? "convergence_test.png" : "convergence_train.png"));
+    mio::writeLinePlot(plot, dir / (test ? "convergence_test" : "convergence_train"));
   }
 
   // Per-test-point errors of case 1 (paper Fig 5).
@@ -100,7 +100,7 @@ void writeCalibrationFigures(const fs::path& dir, const cal::ComparisonResult& r
   for (const auto& m : r.cases.front().methods) {
     points.series.push_back(pointSeries(m.summary.method, m.point_errors_m));
   }
-  mio::writeLinePlotPng(points, dir / "point_errors.png");
+  mio::writeLinePlot(points, dir / "point_errors");
 }
 
 void writeCalibrationH5(const fs::path& path,

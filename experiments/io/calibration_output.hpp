@@ -1,8 +1,8 @@
 #pragma once
 // The files of `smoothsim experiment calibration` (paper §3.2, Fig 4–6, Table 4) besides its
 // JSON: calibration.h5 (settings, true and identified parameters per case, identifiability,
-// per-point test errors, convergence curves) and the PNG figures (RMSE/Mean/Max/time bars,
-// convergence curves and per-point errors of case 1).
+// per-point test errors, convergence curves) and the figures (RMSE/Mean/Max/time bars,
+// convergence curves and per-point errors of case 1), each as PNG, SVG and CSV.
 
 #include <cstdint>
 #include <filesystem>
@@ -26,8 +26,8 @@ struct CalibrationRunSettings {
 /// A parameter value in display units: mm for a length (`length`), deg for an angle.
 double displayValue(double value, bool length);
 
-/// DIR/rmse_bars.png, mean_bars.png, max_bars.png, time_bars.png, train/test curves of case 1
-/// and point_errors.png.
+/// DIR/rmse_bars, mean_bars, max_bars, time_bars, convergence_train, convergence_test (case 1)
+/// and point_errors, each as .png, .svg and .csv (metrology/io/plot.hpp writeBarChart/LinePlot).
 void writeCalibrationFigures(const std::filesystem::path& dir,
                              const calibration::ComparisonResult& result);
 

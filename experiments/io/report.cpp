@@ -1,5 +1,8 @@
 #include "experiments/io/report.hpp"
+#include "experiments/io/budget_report.hpp"
 #include "experiments/io/h5_writer.hpp"
+#include "experiments/io/realisation_report.hpp"
+#include "experiments/io/report_figure.hpp"
 #include "experiments/io/summary.hpp"
 #include "experiments/lib/paper.hpp"
 
@@ -7,6 +10,7 @@
 #include <cstdint>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -46,6 +50,25 @@ void writePsd(H5Writer& h5, const std::string& g, const metrology::Evaluation& e
   h5.attr(g, "conventions", e.conventions.psd);
 }
 
+/// The group's height reference (+ the touch-off as performed) and its error budget, if run.
+void writeReferenceAndBudget(H5Writer& h5, const std::string& gg, const GroupResult& g) {
+  h5.attr(gg, "height_reference", std::string(toolpath::heightReferenceName(g.height_reference)));
+  if (g.touch_off) {
+    h5.attr(gg, "touch_off_x_m", g.touch_off->xy_m.x());
+    h5.attr(gg, "touch_off_y_m", g.touch_off->xy_m.y());
+    h5.attr(gg, "touch_off_normal_error_m", g.touch_off->normal_error_m);
+  }
+  if (g.budget.empty()) return;
+  std::vector<std::string> names;
+  std::vector<double> values;
+  for (const BudgetOutcome& o : g.budget) {
+    names.push_back(o.variant);
+    values.insert(values.end(), {o.final_pv_m, o.final_rms_m});
+  }
+  h5.strings(gg + "/budget", "variant", names);
+  h5.doubles(gg + "/budget", "final_pv_rms_m", values, names.size(), 2);
+}
+
 std::string readText(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::ostringstream text;
@@ -54,42 +77,6 @@ std::string readText(const std::string& path) {
 }
 
 // --- HTML -----------------------------------------------------------------------------------------
-
-std::string base64(const std::string& bytes) {
-  static const char* k = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  out.reserve(4 * (bytes.size() + 2) / 3);
-  for (std::size_t i = 0; i < bytes.size(); i += 3) {
-    const auto b0 = static_cast<unsigned char>(bytes[i]);
-    const auto b1 = i + 1 < bytes.size() ? static_cast<unsigned char>(bytes[i + 1]) : 0u;
-    const auto b2 = i + 2 < bytes.size() ? static_cast<unsigned char>(bytes[i + 2]) : 0u;
-    const unsigned v = (b0 << 16) | (b1 << 8) | b2;
-    out += k[(v >> 18) & 63];
-    out += k[(v >> 12) & 63];
-    out += i + 1 < bytes.size() ? k[(v >> 6) & 63] : '=';
-    out += i + 2 < bytes.size() ? k[v & 63] : '=';
-  }
-  return out;
-}
-
-std::string escape(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '<') o += "&lt;";
-    else if (c == '>') o += "&gt;";
-    else if (c == '&') o += "&amp;";
-    else o += c;
-  }
-  return o;
-}
-
-std::string figure(const fs::path& png, const std::string& caption) {
-  const std::string data = readText(png.string());
-  if (data.empty()) throw std::runtime_error(png.string() + ": empty figure");
-  return fmt::format("<figure><img alt=\"{}\" src=\"data:image/png;base64,{}\"><figcaption>{}"
-                     "</figcaption></figure>\n",
-                     escape(png.filename().string()), base64(data), caption);
-}
 
 std::string cell(const json& v, const char* fmt_spec = "{:.3f}") {
   return v.is_number() ? fmt::format(fmt::runtime(fmt_spec), v.get<double>()) : "–";
@@ -120,7 +107,8 @@ void writeExperimentsH5(const std::vector<ExperimentResult>& results, const json
   h5.attr("/", "units", std::string("SI: heights m, lengths m, PSD m²·m, frequency cycles/m"));
   for (std::size_t e = 0; e < results.size(); ++e) {
     const ExperimentResult& r = results[e];
-    const std::string eg = "/exp_" + r.config.id;
+    const std::string eg = "/exp_" + experimentLabel(r.config);
+    h5.attr(eg, "height_reference", std::string(toolpath::heightReferenceName(r.config.height_reference)));
     h5.attr(eg, "config_path", r.config.path);
     h5.attr(eg, "config_toml", readText(r.config.path));
     h5.attr(eg, "settings_used_json", summary["experiments"][e]["settings_used"].dump());
@@ -129,6 +117,7 @@ void writeExperimentsH5(const std::vector<ExperimentResult>& results, const json
       const std::string gg = eg + "/" + g.config.name;
       h5.attr(gg, "method", g.config.method);
       h5.attr(gg, "surface_seed", g.config.surface_seed);
+      writeReferenceAndBudget(h5, gg, g);
       writeSurface(h5, gg + "/initial", g.initial);
       writeSurface(h5, gg + "/final", g.final_surface);
       writePsd(h5, gg + "/psd_initial", g.initial_eval);
@@ -178,7 +167,7 @@ fs::path writeReport(const std::vector<ExperimentResult>& results, const json& s
   h << "<h1>smoothsim — the paper's smoothing Experiments I–III</h1>\n";
   h << fmt::format("<p>git {}; fidelity <b>{}</b>. {}</p>\n", kGitRevision,
                    textOr(summary, "fidelity"),
-                   escape(summary["conventions"]["statistics"].get<std::string>()));
+                   htmlEscaped(summary["conventions"]["statistics"].get<std::string>()));
   h << "<p>Each value is ours; the paper's (Opt. Express 31(19) 30359) is in grey where it "
        "gives it. BC is the baseline; the compensated groups are predictions of the model. "
        "Reductions are (BC − group)/BC.</p>\n";
@@ -186,9 +175,10 @@ fs::path writeReport(const std::vector<ExperimentResult>& results, const json& s
   for (std::size_t ei = 0; ei < results.size(); ++ei) {
     const ExperimentResult& r = results[ei];
     const json& e = summary["experiments"][ei];
-    const std::string id = r.config.id;
-    h << fmt::format("<h2>{}</h2>\n<p>config {}; {:.1f} s.</p>\n", escape(r.config.title),
-                     escape(r.config.path), r.time_s);
+    const std::string id = experimentLabel(r.config);
+    h << fmt::format("<h2>{} — height reference {}</h2>\n<p>config {}; {:.1f} s.</p>\n",
+                     htmlEscaped(r.config.title), textOr(e, "height_reference"),
+                     htmlEscaped(r.config.path), r.time_s);
     // Table: ours beside the paper.
     h << "<table><tr><th>group</th><th>method</th><th>calib. test RMSE mm</th>"
          "<th>e_n rms mm</th><th>initial PV nm</th><th>initial rms nm</th><th>final PV nm</th>"
@@ -210,7 +200,10 @@ fs::path writeReport(const std::vector<ExperimentResult>& results, const json& s
           both("final_rms_nm"), both("cross_pv_nm"), both("cross_rms_nm"), pct(d["final_pv"]),
           pct(d["paper_final_pv"]), pct(d["final_rms"]), pct(d["paper_final_rms"]));
     }
-    h << "</table>\n";
+    h << "</table>\n" << budgetTableHtml(e);
+    const RealisationSection realisations = realisationSection(e, img);
+    h << realisations.html;
+    for (const auto& [files, caption] : realisations.figures) h << figureHtml(files, caption);
 
     // Maps (Figs 11, 14, 15, 17, 18): band-passed, in the aperture.
     h << "<h3>Surface maps</h3>\n";
@@ -227,12 +220,17 @@ fs::path writeReport(const std::vector<ExperimentResult>& results, const json& s
         mo.rms_m = ev.statistics.rms_m;
         mo.annotation_note = fmt::format("in D{:.0f} mm", ev.aperture.outer_diameter_m * 1e3);
         io::writeMapPng(inAperture(ev), png, mo);
-        h << figure(png, fmt::format("Experiment {} group {}, {} surface: piston/tilt removed, "
-                                     "1–10 mm FFT band-pass, {:.0f} % aperture (Φ{:.0f} of "
-                                     "Φ{:.0f} mm); colour in nm, grey = outside.",
-                                     id, g.config.name, what, 100 * r.config.aperture_fraction,
-                                     ev.aperture.outer_diameter_m * 1e3,
-                                     ev.aperture.full_diameter_m * 1e3));
+        const std::string dataset = fmt::format("/exp_{}/{}/{}", id, g.config.name,
+                                                stage == 0 ? "initial" : "final");
+        h << figureHtml(png,
+                    fmt::format("Experiment {} group {}, {} surface: piston/tilt removed, "
+                                "1–10 mm FFT band-pass, {:.0f} % aperture (Φ{:.0f} of "
+                                "Φ{:.0f} mm); colour in nm, grey = outside. Heights before "
+                                "filtering: {} in",
+                                id, g.config.name, what, 100 * r.config.aperture_fraction,
+                                ev.aperture.outer_diameter_m * 1e3,
+                                ev.aperture.full_diameter_m * 1e3, dataset),
+                    {{"HDF5", "../experiments.h5"}});
       }
     }
 
@@ -243,21 +241,25 @@ fs::path writeReport(const std::vector<ExperimentResult>& results, const json& s
       io::BarChart bars;
       bars.title = fmt::format("Exp {} — {} after smoothing", id, k == 0 ? "PV" : "rms");
       bars.y_label = k == 0 ? "PV [nm]" : "rms [nm]";
-      io::BarSeries ours{"smoothsim", {}, {}}, paper{"paper (0 = not given)", {}, {}};
+      io::BarSeries ours{"smoothsim", {}, {}}, paper{"paper", {}, {}};
       for (const json& g : e["groups"]) {
         bars.categories.push_back(g["name"].get<std::string>());
         ours.values.push_back(g[key].get<double>());
-        paper.values.push_back(g["paper"][key].is_number() ? g["paper"][key].get<double>() : 0.0);
+        if (g["paper"][key].is_number()) {
+          paper.values.push_back(g["paper"][key].get<double>());
+        } else {
+          paper.values.push_back(std::nullopt);
+        }
       }
       bars.series = {ours, paper};
       bars.width_px = 640;
       bars.height_px = 420;
-      const fs::path png = img / fmt::format("exp{}_bars_{}.png", id, k == 0 ? "pv" : "rms");
-      io::writeBarChartPng(bars, png);
-      h << figure(png, fmt::format("Experiment {}: {} of the band-passed surface in the aperture "
-                                   "after smoothing, per group (paper Fig 12 style); the paper's "
-                                   "bar is 0 where it gives no value.",
-                                   id, k == 0 ? "PV" : "rms"));
+      const auto files =
+          io::writeBarChart(bars, img / fmt::format("exp{}_bars_{}", id, k == 0 ? "pv" : "rms"));
+      h << figureHtml(files, fmt::format("Experiment {}: {} of the band-passed surface in the "
+                                     "aperture after smoothing, per group (paper Fig 12 style); "
+                                     "n/a = the paper gives no value.",
+                                     id, k == 0 ? "PV" : "rms"));
     }
 
     // PSD curves (Figs 13, 16, 19).
@@ -290,10 +292,10 @@ fs::path writeReport(const std::vector<ExperimentResult>& results, const json& s
       if (plot.series.empty()) continue;
       plot.width_px = 640;
       plot.height_px = 420;
-      const fs::path png = img / fmt::format("exp{}_psd_{}.png", id, stage == 0 ? "initial" : "final");
-      io::writeLinePlotPng(plot, png);
-      h << figure(png, "1-D PSD, one-sided, averaged over rows of the band-passed surface inside "
-                       "the aperture (" + escape(r.groups.front().final_eval.conventions.psd) +
+      const auto files =
+          io::writeLinePlot(plot, img / fmt::format("exp{}_psd_{}", id, stage == 0 ? "initial" : "final"));
+      h << figureHtml(files, "1-D PSD, one-sided, averaged over rows of the band-passed surface inside "
+                       "the aperture (" + htmlEscaped(r.groups.front().final_eval.conventions.psd) +
                        "); nm²·mm against cycles/mm.");
     }
 
@@ -317,9 +319,8 @@ fs::path writeReport(const std::vector<ExperimentResult>& results, const json& s
     if (!en.series.empty()) {
       en.width_px = 900;
       en.height_px = 420;
-      const fs::path png = img / fmt::format("exp{}_path_en.png", id);
-      io::writeLinePlotPng(en, png);
-      h << figure(png, "Normal component e_n of the actual minus the planned tool position at "
+      const auto files = io::writeLinePlot(en, img / fmt::format("exp{}_path_en", id));
+      h << figureHtml(files, "Normal component e_n of the actual minus the planned tool position at "
                        "each dwell point (+ = away from the material), raster order of the first "
                        "pass inside the clear aperture; BC = nominal-model controller, the others "
                        "compensated with the identified model (paper §4.1).");
@@ -361,11 +362,20 @@ fs::path writeReport(const std::vector<ExperimentResult>& results, const json& s
   h << "</table><p>One protocol case per experiment (150 poses, 80/20) of the paper_tx200 "
        "scenario; the paper's values are means over 10 cases.</p>\n";
   // Render check (used by the headless-browser test): after load, the body carries
-  // data-render="images=<decoded>/<all> tables=<n>". No network, no effect on the page.
+  // data-render="images=<decoded>/<all> tables=<n>", and once every SVG link has been loaded
+  // as an image, data-links="svg=<decoded>/<all> links=<all fig-link>". No network, no effect
+  // on the page.
   h << "<script>window.addEventListener('load',function(){var i=document.images,d=0;"
        "for(var k=0;k<i.length;++k){if(i[k].complete&&i[k].naturalWidth>0)++d;}"
        "document.body.setAttribute('data-render','images='+d+'/'+i.length+' tables='+"
-       "document.getElementsByTagName('table').length);});</script>\n</body></html>\n";
+       "document.getElementsByTagName('table').length);"
+       "var a=document.querySelectorAll('a.fig-link'),s=[],ok=0,done=0;"
+       "for(var k=0;k<a.length;++k){if(/\\.svg$/.test(a[k].getAttribute('href')))s.push(a[k].href);}"
+       "var mark=function(){document.body.setAttribute('data-links','svg='+ok+'/'+s.length+"
+       "' links='+a.length);};mark();"
+       "s.forEach(function(u){var m=new Image();m.onload=function(){if(m.naturalWidth>0)++ok;"
+       "if(++done==s.length)mark();};m.onerror=function(){if(++done==s.length)mark();};"
+       "m.src=u;});});</script>\n</body></html>\n";
 
   const fs::path page = report / "index.html";
   smoothsim::io::writeTextAtomically(page, h.str());

@@ -4,7 +4,9 @@
 //                            settings given (config text) and used, seeds, git revision;
 //   DIR/report/index.html    one self-contained page (PNG figures base64-embedded, no network):
 //                            tables beside the paper, maps, PSD curves, bars, path errors,
-//                            calibration comparison. The PNGs also stay in DIR/report/img/.
+//                            calibration comparison. The PNGs also stay in DIR/report/img/,
+//                            each plot beside them as <stem>.svg and <stem>.csv (plotted values),
+//                            linked under the figure; each map links ../experiments.h5.
 
 #include <filesystem>
 #include <vector>

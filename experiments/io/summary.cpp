@@ -5,6 +5,8 @@
 
 #include <fmt/format.h>
 
+#include "experiments/lib/config_keys.hpp"
+#include "experiments/lib/budget.hpp"
 #include "smoothsim/git_revision.hpp"
 
 namespace smoothsim::experiments {
@@ -18,6 +20,29 @@ json optional(const std::optional<double>& v) { return v ? json(*v) : json(nullp
 json reduction(const json& bc, const json& value) {
   if (!bc.is_number() || !value.is_number() || bc.get<double>() == 0.0) return nullptr;
   return (bc.get<double>() - value.get<double>()) / bc.get<double>();
+}
+
+/// groups[].budget: final PV/rms per variant; nothing without a budget.
+json budgetJson(const GroupResult& g) {
+  json b = json::object();
+  for (const BudgetOutcome& o : g.budget) {
+    b[o.variant] = {{"final_pv_nm", o.final_pv_m * 1e9}, {"final_rms_nm", o.final_rms_m * 1e9}};
+  }
+  return b;
+}
+
+/// groups[].budget_vs_bc: how each component explains BC − group (experiments/lib/budget.hpp).
+json budgetVsBcJson(const GroupResult& bc, const GroupResult& g) {
+  json out;
+  for (const auto& [key, statistic] : {std::pair{"final_pv_nm", BudgetStatistic::kPv},
+                                       std::pair{"final_rms_nm", BudgetStatistic::kRms}}) {
+    const BudgetAttribution a = attributeDifference(bc, g, statistic);
+    json j = {{"difference", a.difference_m * 1e9}, {"part", a.part_m * 1e9}};
+    for (const auto& [component, value] : a.components_m) j[component] = value * 1e9;
+    j["interaction"] = a.interaction_m * 1e9;
+    out[key] = j;
+  }
+  return out;
 }
 
 }  // namespace
@@ -36,30 +61,25 @@ json summaryJson(const std::vector<ExperimentResult>& results, bool quick) {
                         "same band-passed surface; PV/rms over its samples"},
       {"path_en_rms_mm", "rms of the normal path error e_n over the dwell points in the clear "
                          "aperture (toolpath::pathErrorStatistics), √(mean of squares)"},
-      {"reductions", "(BC − group)/BC of the final PV or rms; 'paper' from the paper's values"}};
+      {"reductions", "(BC − group)/BC of the final PV or rms, against the BC group under the "
+                     "same height reference; 'paper' from the paper's values"},
+      {"height_reference", "nominal: the part placed by the nominal model (the paper's NC code); "
+                           "touch_off: the normal error at the touch-off point taken off every "
+                           "dwell point (toolpath/touch_off.hpp)"},
+      {"budget", "final PV/rms with one path-error component removed (experiments/lib/budget.hpp); "
+                 "budget_vs_bc splits BC − group into part (ideal BC − ideal group), each "
+                 "component's d_k(BC) − d_k(group) with d_k = final − final without k, and "
+                 "interaction = the residual of that sum"}};
   json experiments = json::array();
   for (const ExperimentResult& r : results) {
     const ExperimentConfig& c = r.config;
     json e;
     e["id"] = c.id;
     e["title"] = c.title;
+    e["height_reference"] = toolpath::heightReferenceName(c.height_reference);
     e["config"] = c.path;
     e["time_s"] = r.time_s;
-    e["settings_used"] = {
-        {"part_diameter_mm", c.removal.surface.part_diameter_m * 1e3},
-        {"spacing_mm", c.removal.surface.spacing_m * 1e3},
-        {"pad_diameter_mm", c.removal.options.tool.pad_diameter_m * 1e3},
-        {"preston_m2_per_N", c.removal.options.process.preston_m2_per_N},
-        {"feed_mm_per_s", c.removal.path.feed_m_per_s * 1e3},
-        {"pitch_mm", c.removal.path.pitch_m * 1e3},
-        {"step_mm", c.removal.path.step_m * 1e3},
-        {"passes", c.removal.path.passes},
-        {"nominal_compression_mm", c.removal.options.tool.nominal_compression_m * 1e3},
-        {"aperture_fraction", c.aperture_fraction},
-        {"band_mm", {c.band_min_mm, c.band_max_mm}},
-        {"calibration_poses", c.calibration_poses},
-        {"scenario", c.scenario},
-        {"scenario_seed", r.scenario_seed}};
+    e["settings_used"] = effectiveSettings(c);  // every key, config units (config_keys.hpp)
     e["fit"] = c.fit;
     e["calibration_bc_test_rmse_mm"] = r.calibration_bc_rmse_m * 1e3;
     json groups = json::array();
@@ -69,6 +89,11 @@ json summaryJson(const std::vector<ExperimentResult>& results, bool quick) {
       j["method"] = g.config.method;
       j["role"] = g.config.method == "none" ? "baseline (BC; the fit target)" : "prediction";
       j["surface_seed"] = g.config.surface_seed;
+      j["height_reference"] = toolpath::heightReferenceName(g.height_reference);
+      if (g.touch_off) {
+        j["touch_off"] = {{"xy_mm", {g.touch_off->xy_m.x() * 1e3, g.touch_off->xy_m.y() * 1e3}},
+                          {"normal_error_mm", g.touch_off->normal_error_m * 1e3}};
+      }
       j["calibration_test_rmse_mm"] = g.calibration_test_rmse_m * 1e3;
       j["initial_pv_nm"] = g.initial_eval.statistics.pv_m * 1e9;
       j["initial_rms_nm"] = g.initial_eval.statistics.rms_m * 1e9;
@@ -96,6 +121,10 @@ json summaryJson(const std::vector<ExperimentResult>& results, bool quick) {
       j["mean_lifted_fraction"] = g.pressure.mean_lifted_fraction;
       j["removal_time_s"] = g.removal.time_s;
       j["time_s"] = g.time_s;
+      if (!g.budget.empty()) {
+        j["budget"] = budgetJson(g);
+        if (&g != &r.groups.front()) j["budget_vs_bc"] = budgetVsBcJson(r.groups.front(), g);
+      }
       j["paper"] = {{"initial_pv_nm", optional(g.config.paper.initial_pv_nm)},
                     {"initial_rms_nm", optional(g.config.paper.initial_rms_nm)},
                     {"final_pv_nm", optional(g.config.paper.final_pv_nm)},
@@ -132,10 +161,11 @@ std::string summaryTable(const json& summary) {
   };
   std::string s;
   for (const json& e : summary["experiments"]) {
-    s += fmt::format("Experiment {} ({} fidelity; nm, band-passed, aperture {:.0f} %; "
-                     "paper in [brackets])\n",
+    s += fmt::format("Experiment {} ({} fidelity; height reference {}; nm, band-passed, "
+                     "aperture {:.0f} %; paper in [brackets])\n",
                      e["id"].get<std::string>(), summary["fidelity"].get<std::string>(),
-                     100.0 * e["settings_used"]["aperture_fraction"].get<double>());
+                     textOr(e, "height_reference"),
+                     100.0 * e["settings_used"]["metrology.aperture_fraction"].get<double>());
     s += "  group  en_rms_mm  initial PV [paper]  initial rms [paper]   final PV [paper]   "
          "final rms [paper]   cross PV [paper]   cross rms [paper]  ΔPV vs BC [paper]  Δrms [paper]\n";
     for (const json& g : e["groups"]) {
@@ -162,6 +192,14 @@ std::string textOr(const nlohmann::json& j, const char* key) {
   if (!j.is_object() || !j.contains(key) || !j[key].is_string()) return "?";
   return j[key].get_ref<const std::string&>();
 }
+
+namespace {
+/// An experiment entry's height reference; summaries from before it existed are nominal.
+std::string referenceOf(const nlohmann::json& experiment) {
+  return experiment.contains("height_reference") ? textOr(experiment, "height_reference")
+                                                 : std::string("nominal");
+}
+}  // namespace
 
 const std::vector<std::string>& checkedMetrics() {
   static const std::vector<std::string> k{"initial_pv_nm", "initial_rms_nm", "final_pv_nm",
@@ -191,14 +229,22 @@ std::vector<Deviation> compareSummaries(const nlohmann::json& baseline, const nl
   std::vector<Deviation> out;
   for (const auto& be : baseline["experiments"]) {
     const std::string id = textOr(be, "id");
-    const nlohmann::json* re = find(run["experiments"], "id", id);
+    const nlohmann::json* re = nullptr;  // same id and height reference (absent: nominal)
+    for (const auto& e : run["experiments"]) {
+      if (textOr(e, "id") == id && referenceOf(e) == referenceOf(be)) {
+        re = &e;
+        break;
+      }
+    }
     for (const auto& bg : be["groups"]) {
       const std::string name = textOr(bg, "name");
       const nlohmann::json* rg = re ? find((*re)["groups"], "name", name) : nullptr;
       for (const std::string& m : checkedMetrics()) {
         if (!bg.contains(m) || !bg[m].is_number()) continue;
         const double b = bg[m].get<double>();
-        const std::string where = fmt::format("Experiment {} / {} / {}", id, name, m);
+        const std::string where = fmt::format(
+            "Experiment {}{} / {} / {}", id,
+            referenceOf(be) == "nominal" ? "" : " (" + referenceOf(be) + ")", name, m);
         if (!rg || !rg->contains(m) || !(*rg)[m].is_number()) {
           out.push_back({where, b, 0.0, "missing in the run"});
           continue;

@@ -10,6 +10,7 @@
 
 #include <fmt/format.h>
 
+#include "common/io/atomic_file.hpp"
 #include "experiments/lib/groups.hpp"
 #include "metrology/io/plot.hpp"
 #include "metrology/io/png_file.hpp"
@@ -95,8 +96,8 @@ void writeFig7(const fs::path& dir, const tp::Path& path, const std::vector<Grou
   for (const GroupResult& run : runs) add(groupLabel(run), partPositions(run, world_T_part));
   leaveRoomForLegend(top, 0.6);
   leaveRoomForLegend(profile, 0.9);
-  metrology::io::writeLinePlotPng(top, dir / "fig7_path_top.png");
-  metrology::io::writeLinePlotPng(profile, dir / "fig7_path_profile.png");
+  metrology::io::writeLinePlot(top, dir / "fig7_path_top");
+  metrology::io::writeLinePlot(profile, dir / "fig7_path_profile");
 }
 
 // Fig 8: dwell points near the part centre at true scale.
@@ -127,15 +128,16 @@ void writeFig8(const fs::path& dir, const tp::Path& path, const std::vector<Grou
   for (const tp::DwellPoint& p : path.points) theory.push_back(p.position_m);
   add("theoretical", theory);
   for (const GroupResult& run : runs) add(groupLabel(run), partPositions(run, world_T_part));
-  metrology::io::writeLinePlotPng(plot, dir / "fig8_dwell_points.png");
+  metrology::io::writeLinePlot(plot, dir / "fig8_dwell_points");
 }
 
 // Fig 9: a map of one error quantity over the part: every in-aperture dwell point of pass 0 fills
 // its raster cell (step × pitch), viridis colours over [lo, hi] (SI), a colour bar labelled in
-// `unit` (value × unit_per_si).
-void writeErrorMap(const fs::path& file, const tp::Path& path, const std::vector<double>& value_m,
-                   double lo_m, double hi_m, const std::string& title, double unit_per_si,
-                   const char* unit) {
+// `unit` (value × unit_per_si). <stem>.png, and <stem>.csv with the mapped values (x, y of the
+// planned dwell point in mm, the value in `unit`).
+void writeErrorMap(const fs::path& stem, const tp::Path& path, const std::vector<double>& value_m,
+                   double lo_m, double hi_m, const std::string& title, const char* label,
+                   double unit_per_si, const char* unit) {
   const int map_px = 720, margin = 50, bar_w = 24, width = map_px + 2 * margin + 140;
   const int height = map_px + 2 * margin;
   cv::Mat image(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
@@ -190,7 +192,15 @@ void writeErrorMap(const fs::path& file, const tp::Path& path, const std::vector
   cv::line(image, {margin, height - 20}, {margin + bar_len, height - 20}, cv::Scalar(0, 0, 0), 2);
   cv::putText(image, "20 mm", {margin + bar_len + 8, height - 15}, cv::FONT_HERSHEY_SIMPLEX, 0.45,
               cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
-  metrology::io::writePngAtomically(image, file);
+  metrology::io::writePngAtomically(image, fs::path(stem) += ".png");
+  std::string csv = fmt::format("x [mm],y [mm],{} [{}]\n", label, unit);
+  for (std::size_t i = 0; i < path.points.size(); ++i) {
+    const tp::DwellPoint& p = path.points[i];
+    if (!p.in_aperture || p.pass != 0) continue;
+    csv += fmt::format("{:.17g},{:.17g},{:.17g}\n", p.position_m.x() * 1e3, p.position_m.y() * 1e3,
+                       value_m[i] * unit_per_si);
+  }
+  smoothsim::io::writeTextAtomically(fs::path(stem) += ".csv", csv);
 }
 
 // Fig 9: e_n and |e_t| maps of every group (the paper's), plus the tool-axis tilt |δθ| (it drives
@@ -230,11 +240,13 @@ std::vector<std::string> writeFig9(const fs::path& dir, const tp::Path& path,
       values.push_back(std::move(v));
     }
     for (std::size_t g = 0; g < runs.size(); ++g) {
-      const std::string name = fmt::format("fig9_{}_{}.png", map.key, runs[g].config.name);
+      const std::string name = fmt::format("fig9_{}_{}", map.key, runs[g].config.name);
       const std::string title = fmt::format("Exp {} {}: {} at the dwell points", experiment,
                                             runs[g].config.name, map.label);
-      writeErrorMap(dir / name, path, values[g], lo, hi, title, map.unit_per_si, map.unit);
-      files.push_back(name);
+      writeErrorMap(dir / name, path, values[g], lo, hi, title, map.label, map.unit_per_si,
+                    map.unit);
+      files.push_back(name + ".png");
+      files.push_back(name + ".csv");
     }
   }
   return files;
@@ -248,8 +260,10 @@ std::vector<std::string> writeToolpathFigures(const fs::path& dir, const tp::Pat
                                               const std::string& experiment) {
   writeFig7(dir, path, runs, world_T_part, exaggeration, experiment);
   writeFig8(dir, path, runs, world_T_part, experiment);
-  std::vector<std::string> files{"fig7_path_top.png", "fig7_path_profile.png",
-                                 "fig8_dwell_points.png"};
+  std::vector<std::string> files;
+  for (const char* stem : {"fig7_path_top", "fig7_path_profile", "fig8_dwell_points"}) {
+    for (const char* extension : {".png", ".svg", ".csv"}) files.push_back(stem + std::string(extension));
+  }
   for (const std::string& f : writeFig9(dir, path, runs, experiment)) files.push_back(f);
   return files;
 }

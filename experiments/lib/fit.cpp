@@ -10,6 +10,8 @@
 
 #include <fmt/format.h>
 
+#include "experiments/lib/config_keys.hpp"
+
 namespace smoothsim::experiments {
 namespace {
 
@@ -24,9 +26,7 @@ const FitParameter& catalogueEntry(const std::string& key) {
 
 /// The config's value of `key` in the key's unit.
 double configValue(const ExperimentConfig& c, const std::string& key) {
-  if (key == "process.preston_m2_per_N") return c.removal.options.process.preston_m2_per_N;
-  if (key == "tool.nominal_compression_mm") return c.removal.options.tool.nominal_compression_m * 1e3;
-  return catalogueEntry(key).lower;  // unreachable: catalogueEntry throws first
+  return std::get<double>(keyValue(*findConfigKey(key), c));
 }
 
 /// Box coordinate u ∈ [0, 1] ↔ value.
@@ -68,10 +68,13 @@ const char* terminationName(FitTermination t) {
 }  // namespace
 
 const std::vector<FitParameter>& fitParameterCatalogue() {
-  static const std::vector<FitParameter> kCatalogue{
-      {"process.preston_m2_per_N", 1e-14, 1e-11, true},
-      {"tool.nominal_compression_mm", 0.2, 20.0, false},
-  };
+  static const std::vector<FitParameter> kCatalogue = [] {
+    std::vector<FitParameter> out;
+    for (const ConfigKey& k : configKeys()) {
+      if (k.fit) out.push_back({k.fullName(), k.fit->lower, k.fit->upper, k.fit->log_scale});
+    }
+    return out;
+  }();
   return kCatalogue;
 }
 
@@ -123,8 +126,7 @@ ExperimentConfig withParameters(const ExperimentConfig& config,
       throw std::invalid_argument(fmt::format("{}: {} outside the fit box [{}, {}]", p.key,
                                               values[i], p.lower, p.upper));
     }
-    if (p.key == "process.preston_m2_per_N") c.removal.options.process.preston_m2_per_N = values[i];
-    if (p.key == "tool.nominal_compression_mm") c.removal.options.tool.nominal_compression_m = values[i] * 1e-3;
+    setKeyValue(*findConfigKey(p.key), c, values[i]);
   }
   std::string why;
   if (!c.removal.options.IsValid(&why)) {
@@ -134,7 +136,8 @@ ExperimentConfig withParameters(const ExperimentConfig& config,
 }
 
 std::string FitResult::BriefReport() const {
-  std::string s = fmt::format("Experiment {} fit: {} after {} evaluations ({:.1f} s);", experiment_id,
+  std::string s = fmt::format("Experiment {} fit (height reference {}): {} after {} evaluations "
+                              "({:.1f} s);", experiment_id, toolpath::heightReferenceName(height_reference),
                               terminationName(termination), history.size(), time_s);
   for (std::size_t i = 0; i < keys.size(); ++i) {
     s += fmt::format(" {} {:.6g} -> {:.6g};", keys[i], start[i], values[i]);
@@ -163,10 +166,13 @@ FitResult fitBaseline(const ExperimentConfig& config, const RunOptions& run,
   out.target_rms_nm = bc.paper.final_rms_nm;
   out.quick = run.quick;
 
+  const ExperimentConfig effective = effectiveConfig(config, run);  // the reference's own fit
+  out.height_reference = effective.height_reference;
+  out.config_reference = effective.height_reference == config.height_reference;
   std::vector<FitParameter> params;
   for (const std::string& k : options.parameters) {
     params.push_back(catalogueEntry(k));
-    const double v = configValue(config, k);
+    const double v = configValue(effective, k);
     if (!(v >= params.back().lower && v <= params.back().upper)) {
       throw std::invalid_argument(fmt::format("{}: {} = {} is outside the fit box [{}, {}]",
                                               config.path, k, v, params.back().lower,
@@ -300,18 +306,21 @@ std::string configTextWithFit(const std::string& text, const FitResult& fit,
     }
     return section;
   };
-  // Drop an earlier [fit] table (its header up to the next table header).
+  // Drop an earlier table of this reference (its header up to the next table header).
+  const std::string table = "fit." + std::string(toolpath::heightReferenceName(fit.height_reference));
   for (std::size_t i = 0; i < lines.size(); ++i) {
     std::smatch m;
-    if (std::regex_search(lines[i], m, header) && m[1] == "fit" && lines[i].find("[[") == std::string::npos) {
+    if (std::regex_search(lines[i], m, header) &&
+        (m[1] == table || (m[1] == "fit" && fit.height_reference == toolpath::HeightReference::kNominal)) &&
+        lines[i].find("[[") == std::string::npos) {
       std::size_t j = i + 1;
       while (j < lines.size() && !std::regex_search(lines[j], m, header)) ++j;
       lines.erase(lines.begin() + static_cast<std::ptrdiff_t>(i), lines.begin() + static_cast<std::ptrdiff_t>(j));
       break;
     }
   }
-  // Values in place.
-  for (std::size_t k = 0; k < fit.keys.size(); ++k) {
+  // Values in place (only the config's own reference: the key lines are what it runs).
+  for (std::size_t k = 0; k < fit.keys.size() && fit.config_reference; ++k) {
     const std::string& full = fit.keys[k];
     const std::size_t dot = full.find('.');
     const std::string section = full.substr(0, dot), key = full.substr(dot + 1);
@@ -342,7 +351,8 @@ std::string configTextWithFit(const std::string& text, const FitResult& fit,
   }
   auto opt = [](const std::optional<double>& v) { return v ? fmt::format("{:.6g}", *v) : "nan"; };
   lines.push_back("");
-  lines.push_back("[fit]                           # written by `smoothsim experiment fit` (DESIGN.md §4.4)");
+  lines.push_back(fmt::format("[{}]{}# written by `smoothsim experiment fit` under this height reference (DESIGN.md §4.4)",
+                              table, std::string(std::max<std::size_t>(1, 30 - table.size()), ' ')));
   lines.push_back(fmt::format("date = \"{}\"", date));
   lines.push_back(fmt::format("parameters = [{}]", keys));
   lines.push_back(fmt::format("start_values = [{}]          # the values before the fit", start));

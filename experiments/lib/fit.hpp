@@ -24,7 +24,7 @@ struct FitParameter {
   bool log_scale = false;  ///< search ln(value) instead of value
 };
 
-/// The keys `experiment fit` knows, with their default boxes:
+/// The keys `experiment fit` knows: the registry's keys with a fit box (config_keys.cpp), today
 ///   process.preston_m2_per_N      [1e-14, 1e-11] m²/N, log (stands for the total smoothing time;
 ///                                 literature 1e-13–1.6e-12, DESIGN.md §4.4);
 ///   tool.nominal_compression_mm   [0.2, 20] mm (the head force K_s·δ0; 0.5–50 kPa on Φ40).
@@ -60,6 +60,11 @@ struct FitResult {
   FitEvaluation best;
   std::vector<FitEvaluation> history;  ///< every evaluation in order
   FitTermination termination = FitTermination::kMaxEvaluations;
+  /// The height reference BC ran under (RunOptions::height_reference, else the config's), and
+  /// whether that is the config's own: then the values go into the key lines, else only into
+  /// [fit.<reference>] (ExperimentConfig::removal_fitted).
+  toolpath::HeightReference height_reference = toolpath::HeightReference::kNominal;
+  bool config_reference = true;
   bool quick = false;
   double time_s = 0.0;
   [[nodiscard]] std::string BriefReport() const;
@@ -76,9 +81,11 @@ ExperimentConfig withParameters(const ExperimentConfig& config,
                                 const std::vector<std::string>& keys,
                                 const std::vector<double>& values);
 
-/// The config file's text with the fitted values written in place (the key's line keeps its
-/// comment, prefixed "FIT <date>") and a [fit] table (date, keys, start values, targets, achieved
-/// PV/rms, objective, evaluations, fidelity, git revision) replacing any earlier one. Throws
+/// The config file's text with a [fit.<reference>] table (date, keys, start values, fitted
+/// values, targets, achieved PV/rms, objective, evaluations, fidelity, git revision) replacing
+/// any earlier one of that reference (and, for nominal, a legacy [fit] table), and — when
+/// fit.config_reference — the fitted values written in place (the key's line keeps its comment,
+/// prefixed "FIT <date>"). Throws
 /// std::invalid_argument if a key's line is not found in its section.
 std::string configTextWithFit(const std::string& text, const FitResult& fit,
                               const std::string& date, const std::string& git_revision);

@@ -1,6 +1,7 @@
 #include "experiments/lib/pipeline.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -18,7 +19,10 @@
 #include "calibration/identifier.hpp"
 #include "calibration/problem.hpp"
 #include "calibration/scenario.hpp"
+#include "experiments/lib/config_keys.hpp"
+#include "experiments/lib/budget.hpp"
 #include "experiments/lib/groups.hpp"
+#include "experiments/lib/paper_metrology.hpp"
 #include "removal/initial_surface.hpp"
 #include "toolpath/placement.hpp"
 #include "toolpath/smoothing_path.hpp"
@@ -31,8 +35,35 @@ double secondsSince(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-/// `base + offset` (a seed derived from another), or std::invalid_argument naming the seed when
-/// the sum does not fit in uint64 (it would wrap silently onto another seed).
+/// `root` with the keys of a stored fit ([fit.<reference>] parameters = ["section.key", ...],
+/// fitted_values = [...]) set to their fitted values.
+toml::table withFittedValues(const toml::table& root, const toml::table& fit,
+                             const std::string& path) {
+  const toml::array* keys = fit.get_as<toml::array>("parameters");
+  const toml::array* values = fit.get_as<toml::array>("fitted_values");
+  if (!keys || !values || keys->size() != values->size()) {
+    throw std::invalid_argument(fmt::format(
+        "{}: a [fit.<reference>] table needs parameters and fitted_values of the same length",
+        path));
+  }
+  toml::table out = root;
+  for (std::size_t i = 0; i < keys->size(); ++i) {
+    const auto key = (*keys)[i].value<std::string>();
+    const auto value = (*values)[i].value<double>();
+    const std::size_t dot = key ? key->find('.') : std::string::npos;
+    if (!value || dot == std::string::npos) {
+      throw std::invalid_argument(fmt::format(
+          "{}: [fit] entry {}: expected \"section.key\" and a number", path, i));
+    }
+    toml::table* section = out.get_as<toml::table>(key->substr(0, dot));
+    if (!section) section = out.insert(key->substr(0, dot), toml::table{}).first->second.as_table();
+    section->insert_or_assign(key->substr(dot + 1), *value);
+  }
+  return out;
+}
+
+}  // namespace
+
 std::uint64_t derivedSeed(std::uint64_t base, std::uint64_t offset, const std::string& what) {
   if (offset > std::numeric_limits<std::uint64_t>::max() - base) {
     throw std::invalid_argument(fmt::format("{} = seed {} + {} exceeds the largest seed {}", what,
@@ -42,202 +73,100 @@ std::uint64_t derivedSeed(std::uint64_t base, std::uint64_t offset, const std::s
   return base + offset;
 }
 
-/// Typed access to one section of the experiment config; remembers which keys were read so
-/// unknown keys are errors (with their line).
-class Section {
- public:
-  Section(const std::string& file, const std::string& name, const toml::table* table)
-      : file_(file), name_(name), table_(table) {}
-
-  std::string at(const std::string& key) const {
-    const toml::node* n = table_ ? table_->get(key) : nullptr;
-    return fmt::format("{}: key '{}.{}'{}", file_, name_, key,
-                       n ? fmt::format(" (line {})", n->source().begin.line) : "");
-  }
-  template <typename T>
-  std::optional<T> get(const std::string& key) {
-    read_.insert(key);
-    const toml::node* n = table_ ? table_->get(key) : nullptr;
-    if (!n) return std::nullopt;
-    if constexpr (std::is_same_v<T, double>) {
-      if (!n->is_number()) throw std::invalid_argument(at(key) + ": expected a number");
-      const double v = *n->value<double>();
-      if (!std::isfinite(v)) throw std::invalid_argument(at(key) + ": must be finite");
-      return v;
-    } else if constexpr (std::is_same_v<T, bool>) {
-      if (!n->is_boolean()) throw std::invalid_argument(at(key) + ": expected true or false");
-      return *n->value<bool>();
-    } else if constexpr (std::is_same_v<T, long>) {
-      if (!n->is_integer()) throw std::invalid_argument(at(key) + ": expected an integer");
-      return static_cast<long>(*n->value<int64_t>());
-    } else {
-      if (!n->is_string()) throw std::invalid_argument(at(key) + ": expected a string");
-      return *n->value<std::string>();
-    }
-  }
-  double number(const std::string& key, double fallback, double lo, double hi) {
-    const double v = get<double>(key).value_or(fallback);
-    if (!(v >= lo && v <= hi)) {
-      throw std::invalid_argument(at(key) + fmt::format(": {} outside [{}, {}]", v, lo, hi));
-    }
-    return v;
-  }
-  long integer(const std::string& key, long fallback, long lo, long hi) {
-    const long v = get<long>(key).value_or(fallback);
-    if (v < lo || v > hi) {
-      throw std::invalid_argument(at(key) + fmt::format(": {} outside [{}, {}]", v, lo, hi));
-    }
-    return v;
-  }
-  void rejectUnknown() const {
-    if (!table_) return;
-    for (auto&& [k, node] : *table_) {
-      if (!read_.count(std::string(k.str()))) {
-        throw std::invalid_argument(fmt::format("{}: key '{}.{}' (line {}): unknown key", file_,
-                                                name_, k.str(), node.source().begin.line));
-      }
-    }
-  }
-
- private:
-  std::string file_, name_;
-  const toml::table* table_;
-  std::set<std::string> read_;
-};
-
-/// The removal sections, read by simulate's parser (their keys and lines name `path`).
-SimulateConfig parseRemovalSections(const std::string& path, const toml::table& root) {
-  return parseSimulateConfig(root, path, {"surface", "tool", "process", "engine"});
+ExperimentConfig loadExperimentConfig(const std::string& path, std::uint64_t max_grid_pixels) {
+  return loadExperimentConfig(readTomlFile(path), path, max_grid_pixels);
 }
 
-std::optional<double> paperValue(Section& s, const std::string& key) {
-  return s.get<double>(key);
-}
-
-}  // namespace
-
-ExperimentConfig loadExperimentConfig(const std::string& path) {
-  return loadExperimentConfig(readTomlFile(path), path);
-}
-
-ExperimentConfig loadExperimentConfig(const toml::table& root, const std::string& path) {
-  static const std::set<std::string> kSections{"experiment", "calibration", "metrology", "quick",
-                                               "fit",        "group",       "surface",   "tool",
-                                               "process",    "engine"};
-  for (auto&& [k, node] : root) {
-    if (!kSections.count(std::string(k.str()))) {
-      throw std::invalid_argument(fmt::format(
-          "{}: '{}' (line {}) is not a known section (experiment, calibration, metrology, quick, "
-          "fit, group, surface, tool, process, engine)",
-          path, k.str(), node.source().begin.line));
-    }
-  }
+ExperimentConfig loadExperimentConfig(const toml::table& root, const std::string& path,
+                                      std::uint64_t max_grid_pixels) {
   ExperimentConfig c;
   c.path = path;
-  auto table = [&](const char* name) { return root.get_as<toml::table>(name); };
-
-  Section exp(path, "experiment", table("experiment"));
-  c.id = exp.get<std::string>("id").value_or("");
-  if (c.id != "I" && c.id != "II" && c.id != "III") {
-    throw std::invalid_argument(exp.at("id") + ": expected \"I\", \"II\" or \"III\"");
+  parseConfigKeys(root, path, c);
+  const std::map<std::string, int>& lines = c.removal.key_lines;
+  auto at = [&](const std::string& key) {
+    const auto line = lines.find(key);
+    return fmt::format("{}: key '{}'{}", path, key,
+                       line == lines.end() ? "" : fmt::format(" (line {})", line->second));
+  };
+  // Constraints between keys.
+  if (c.band_max_mm < c.band_min_mm) {
+    throw std::invalid_argument(fmt::format("{}: {} below metrology.band_min_mm = {}",
+                                            at("metrology.band_max_mm"), c.band_max_mm,
+                                            c.band_min_mm));
   }
-  c.title = exp.get<std::string>("title").value_or("Experiment " + c.id);
-  c.asphere = toolpath::experimentAsphere(exp.get<std::string>("asphere").value_or(c.id));
-  if (auto sense = exp.get<std::string>("surface_sense")) {
-    if (*sense == "concave") c.asphere.sense = toolpath::SurfaceSense::kConcave;
-    else if (*sense == "convex") c.asphere.sense = toolpath::SurfaceSense::kConvex;
-    else throw std::invalid_argument(exp.at("surface_sense") + ": expected concave or convex");
-  }
-  exp.rejectUnknown();
-
-  Section cal(path, "calibration", table("calibration"));
-  c.scenario = cal.get<std::string>("scenario").value_or(c.scenario);
-  c.scenario_seed = static_cast<std::uint64_t>(cal.integer("seed", 20230919, 0, 1L << 62));
-  c.calibration_poses = static_cast<int>(cal.integer("poses", c.calibration_poses, 20, 100000));
-  c.train_fraction = cal.number("train_fraction", c.train_fraction, 0.1, 0.95);
-  if (const auto at_tool = cal.get<bool>("smr_at_tool_point")) c.smr_at_tool_point = *at_tool;
-  c.second_smr_mm = cal.number("second_smr_mm", c.second_smr_mm, 0.0, 2000.0);
-  cal.rejectUnknown();
-
-  Section met(path, "metrology", table("metrology"));
-  c.aperture_fraction = met.number("aperture_fraction", c.aperture_fraction, 0.05, 1.0);
-  c.band_min_mm = met.number("band_min_mm", c.band_min_mm, 0.01, 1000);
-  c.band_max_mm = met.number("band_max_mm", c.band_max_mm, c.band_min_mm, 1e6);
-  c.cross_section_angle_deg = met.number("cross_section_angle_deg", 0.0, -360, 360);
-  met.rejectUnknown();
-
-  Section quick(path, "quick", table("quick"));
-  c.quick_spacing_mm = quick.number("spacing_mm", c.quick_spacing_mm, 0.05, 5);
-  c.quick_passes = static_cast<int>(quick.integer("passes", c.quick_passes, 1, 1000));
-  c.quick_step_mm = quick.number("step_mm", c.quick_step_mm, 0.05, 10);
-  c.quick_calibration_poses =
-      static_cast<int>(quick.integer("calibration_poses", c.quick_calibration_poses, 20, 100000));
-  quick.rejectUnknown();
-
-  if (const toml::table* fit = table("fit")) {
-    for (auto&& [k, node] : *fit) {
-      std::ostringstream v;
-      if (const auto* text = node.as_string()) v << text->get();
-      else node.visit([&](const auto& x) { v << x; });
-      c.fit[std::string(k.str())] = v.str();
-    }
-  }
-
-  const toml::array* groups = root.get_as<toml::array>("group");
-  if (!groups || groups->empty()) {
+  if (c.groups.empty()) {
     throw std::invalid_argument(path + ": no [[group]] entries (need at least BC)");
   }
-  for (std::size_t i = 0; i < groups->size(); ++i) {
-    const toml::table* t = groups->get(i)->as_table();
-    Section g(path, fmt::format("group[{}]", i), t);
-    GroupConfig gc;
-    gc.name = g.get<std::string>("name").value_or("");
-    if (gc.name.empty()) throw std::invalid_argument(g.at("name") + ": missing group name");
-    for (const GroupConfig& earlier : c.groups) {
-      if (earlier.name == gc.name) {
-        throw std::invalid_argument(fmt::format("{}: group '{}' appears twice (each [[group]] name once)",
-                                                g.at("name"), gc.name));
+  for (std::size_t i = 0; i < c.groups.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      if (c.groups[j].name == c.groups[i].name) {
+        throw std::invalid_argument(
+            fmt::format("{}: group '{}' appears twice (each [[group]] name once)",
+                        at(fmt::format("group[{}].name", i)), c.groups[i].name));
       }
     }
-    gc.method = g.get<std::string>("method").value_or(std::string(kMethodNone));
-    const std::optional<GroupName> by_method = findGroup(gc.method);
-    if (!by_method || by_method->method != gc.method) {
-      throw std::invalid_argument(g.at("method") + ": '" + gc.method +
-                                  "' is not none, true-geometry or an identifier (LM, ILM, IPSO, GA-MSAA, "
-                                  "EKF-QIBAS, CILM)");
-    }
-    gc.surface_seed = static_cast<std::uint64_t>(g.integer("surface_seed", 1 + long(i), 0, 1L << 62));
-    gc.paper.initial_pv_nm = paperValue(g, "paper_initial_pv_nm");
-    gc.paper.initial_rms_nm = paperValue(g, "paper_initial_rms_nm");
-    gc.paper.final_pv_nm = paperValue(g, "paper_final_pv_nm");
-    gc.paper.final_rms_nm = paperValue(g, "paper_final_rms_nm");
-    gc.paper.cross_pv_nm = paperValue(g, "paper_cross_pv_nm");
-    gc.paper.cross_rms_nm = paperValue(g, "paper_cross_rms_nm");
-    g.rejectUnknown();
-    c.groups.push_back(gc);
   }
   if (c.groups.front().method != kMethodNone) {
     throw std::invalid_argument(path + ": the first [[group]] must be BC (method = \"none\")");
   }
-  c.removal = parseRemovalSections(path, root);
+  c.removal.surface.max_grid_pixels = max_grid_pixels;
+  checkSimulateConfig(c.removal, path);
   const double part_d = c.removal.surface.part_diameter_m;
   if (std::abs(part_d - c.asphere.aperture_diameter_m) > 1e-9) {
     throw std::invalid_argument(fmt::format(
         "{}: surface.part_diameter_mm = {} differs from the asphere's aperture {} mm", path,
         part_d * 1e3, c.asphere.aperture_diameter_m * 1e3));
   }
+  // The touch-off point lies on the part.
+  const double radius_m = 0.5 * c.asphere.aperture_diameter_m;
+  if (!(c.touch_off_xy_m.norm() <= radius_m)) {
+    const std::string key =
+        lines.count("process.touch_off_x_mm") ? "process.touch_off_x_mm" : "process.touch_off_y_mm";
+    throw std::invalid_argument(fmt::format(
+        "{}: touch-off point ({}, {}) mm lies {:.4g} mm from the part centre, outside the part "
+        "(radius {} mm)",
+        at(key), c.touch_off_xy_m.x() * 1e3, c.touch_off_xy_m.y() * 1e3,
+        c.touch_off_xy_m.norm() * 1e3, radius_m * 1e3));
+  }
+  // [fit.nominal], [fit.touch_off] (a legacy [fit] table: its keys at the top).
+  auto flatten = [&](const toml::table& t, const std::string& prefix) {
+    for (auto&& [k, node] : t) {
+      std::ostringstream v;
+      if (const auto* text = node.as_string()) v << text->get();
+      else node.visit([&](const auto& x) { v << x; });
+      c.fit[prefix + std::string(k.str())] = v.str();
+    }
+  };
+  if (const toml::table* fit = root.get_as<toml::table>("fit")) {
+    toml::table flat = *fit;
+    for (auto&& [k, node] : *fit) {
+      const toml::table* sub = node.as_table();
+      if (!sub) continue;
+      const std::string where =
+          fmt::format("{}: [fit.{}] (line {})", path, k.str(), node.source().begin.line);
+      const toolpath::HeightReference reference = toolpath::parseHeightReference(k.str(), where);
+      flatten(*sub, std::string(k.str()) + ".");
+      flat.erase(k.str());
+      if (reference != c.height_reference) {
+        ExperimentConfig fitted;
+        parseConfigKeys(withFittedValues(root, *sub, path), path + " [" + where + "]", fitted);
+        checkSimulateConfig(fitted.removal, path);
+        c.removal_fitted[reference] = fitted.removal.options;
+      }
+    }
+    flatten(flat, "");
+  }
   return c;
 }
 
 ExperimentConfig effectiveConfig(const ExperimentConfig& config, const RunOptions& options) {
   ExperimentConfig c = config;
-  if (options.quick) {
-    c.removal.surface.spacing_m = c.quick_spacing_mm * 1e-3;
-    c.removal.path.passes = c.quick_passes;
-    c.removal.path.step_m = c.quick_step_mm * 1e-3;
-    c.calibration_poses = c.quick_calibration_poses;
-    c.removal.options.engine.fft_measure = false;  // planning would dominate a small run
+  if (options.height_reference && *options.height_reference != c.height_reference) {
+    c.height_reference = *options.height_reference;
+    const auto fitted = c.removal_fitted.find(c.height_reference);
+    if (fitted != c.removal_fitted.end()) c.removal.options = fitted->second;
   }
+  if (options.quick) applyQuickKeys(c);
   if (options.seed) {
     c.scenario_seed = *options.seed;
     for (std::size_t i = 0; i < c.groups.size(); ++i) {
@@ -294,19 +223,17 @@ toolpath::Path buildPath(const ExperimentConfig& c) {
   return toolpath::smoothingPath(c.asphere, c.removal.path);
 }
 
-/// The paper's metrology: piston/tilt removed, 1–10 mm brick-wall band-pass, aperture fraction.
-metrology::EvaluateOptions buildEvaluation(const ExperimentConfig& c) {
-  metrology::EvaluateOptions eo;
-  eo.remove_terms = {1, 2, 3};
-  metrology::BandpassOptions bp;
-  bp.low_wavelength_m = c.band_min_mm * 1e-3;
-  bp.high_wavelength_m = c.band_max_mm * 1e-3;
-  eo.bandpass = bp;
-  eo.aperture = metrology::ApertureSpec::fraction(c.aperture_fraction);
-  eo.compute_pvr = false;
-  eo.psd_source = metrology::PsdSource::kEvaluated;
-  return eo;
+}  // namespace
+
+std::vector<toolpath::PathError> pathErrors(const toolpath::Execution& execution) {
+  std::vector<toolpath::PathError> errors(execution.points.size());
+  for (std::size_t i = 0; i < errors.size(); ++i) {
+    if (execution.points[i].ok()) errors[i] = execution.points[i].error;
+  }
+  return errors;
 }
+
+namespace {
 
 std::string groupTag(const ExperimentSetup& s, std::size_t index) {
   return fmt::format("Experiment {} group {} ({}/{})", s.config.id, s.config.groups[index].name,
@@ -334,7 +261,11 @@ ExperimentSetup prepareExperiment(const ExperimentConfig& input, const RunOption
   truth.geometric =
       toolpath::mountTool(scenario.truth.geometric, scenario.flange_T_smr, placement.flange_T_tool);
   toolpath::Path path = buildPath(c);
-  metrology::EvaluateOptions evaluation = buildEvaluation(c);
+  // The paper's metrology; the PSD of the band-passed surface, no window (the report's Figs 13/16/19).
+  metrology::EvaluateOptions evaluation =
+      paperMetrology(std::array<double, 2>{c.band_min_mm, c.band_max_mm},
+                     metrology::ApertureSpec::fraction(c.aperture_fraction),
+                     metrology::PsdSource::kEvaluated, metrology::PsdOptions{});
   return ExperimentSetup{std::move(c),          std::move(scenario), std::move(problem), bc_rmse,
                          placement,             std::move(controller), std::move(truth),
                          std::move(path),       std::move(evaluation)};
@@ -374,12 +305,26 @@ GroupResult executeGroup(const ExperimentSetup& s, std::size_t index, const Prog
   g.execution = identified ? toolpath::executeCompensatedPath(s.path, s.placement, s.controller,
                                                                *identified, s.truth)
                             : toolpath::executePath(s.path, s.placement, s.controller, s.truth);
+  g.identified = std::move(identified);
   g.path = s.path;
   g.path_errors = toolpath::pathErrorStatistics(s.path, g.execution);
-  g.errors.resize(g.execution.points.size());
-  for (std::size_t i = 0; i < g.execution.points.size(); ++i) {
-    if (g.execution.points[i].ok()) g.errors[i] = g.execution.points[i].error;
-  }
+  g.errors = pathErrors(g.execution);
+  if (c.height_reference == toolpath::HeightReference::kNominal) return g;
+  return referencedGroup(s, g, c.height_reference);
+}
+
+GroupResult referencedGroup(const ExperimentSetup& s, const GroupResult& nominal,
+                            toolpath::HeightReference reference) {
+  GroupResult g = nominal;
+  g.height_reference = reference;
+  if (reference == toolpath::HeightReference::kNominal) return g;
+  const kinematics::RobotModel* model = g.identified ? &*g.identified : nullptr;
+  g.touch_off = toolpath::touchOff(s.config.asphere, s.config.touch_off_xy_m, s.path, g.execution,
+                                   s.placement, s.controller, model, s.truth, {},
+                                   s.config.path + ": process.touch_off_x_mm, touch_off_y_mm");
+  toolpath::applyTouchOff(g.touch_off->normal_error_m, &g.execution);
+  g.path_errors = toolpath::pathErrorStatistics(s.path, g.execution);
+  g.errors = pathErrors(g.execution);
   return g;
 }
 
@@ -419,21 +364,47 @@ void smoothGroup(const ExperimentSetup& s, const removal::SimulationOptions& opt
 
 ExperimentResult runExperiment(const ExperimentConfig& input, const RunOptions& run,
                                const ProgressFn& progress) {
+  return runExperimentUnder(input, run, {effectiveConfig(input, run).height_reference}, progress)
+      .front();
+}
+
+std::vector<ExperimentResult> runExperimentUnder(
+    const ExperimentConfig& input, const RunOptions& run,
+    const std::vector<toolpath::HeightReference>& references, const ProgressFn& progress) {
   const auto t0 = Clock::now();
-  const ExperimentSetup setup = prepareExperiment(input, run, progress);
-  ExperimentResult out;
-  out.config = setup.config;
-  out.scenario_seed = setup.config.scenario_seed;
-  out.calibration_bc_rmse_m = setup.calibration_bc_rmse_m;
+  RunOptions nominal_run = run;
+  nominal_run.height_reference = toolpath::HeightReference::kNominal;  // executed once, below
+  const ExperimentSetup setup = prepareExperiment(input, nominal_run, progress);
+  std::vector<ExperimentResult> out(references.size());
+  for (std::size_t k = 0; k < references.size(); ++k) {
+    RunOptions under = run;
+    under.height_reference = references[k];
+    out[k].config = effectiveConfig(input, under);  // its own fitted process, if stored
+    out[k].scenario_seed = setup.config.scenario_seed;
+    out[k].calibration_bc_rmse_m = setup.calibration_bc_rmse_m;
+  }
   for (std::size_t gi = 0; gi < setup.config.groups.size(); ++gi) {
     const auto tg = Clock::now();
-    GroupResult g = executeGroup(setup, gi, progress);
-    smoothGroup(setup, setup.config.removal.options, &g, progress);
-    g.time_s = secondsSince(tg);
-    out.groups.push_back(std::move(g));
+    const GroupResult executed = executeGroup(setup, gi, progress);
+    const double execute_s = secondsSince(tg);
+    for (std::size_t k = 0; k < references.size(); ++k) {
+      const auto ts = Clock::now();
+      GroupResult g = referencedGroup(setup, executed, references[k]);
+      const removal::SimulationOptions& options = out[k].config.removal.options;
+      smoothGroup(setup, options, &g, progress);
+      if (run.budget) runBudget(setup, options, &g, progress);
+      g.time_s = execute_s + secondsSince(ts);
+      out[k].groups.push_back(std::move(g));
+    }
   }
-  out.time_s = secondsSince(t0);
+  for (ExperimentResult& r : out) r.time_s = secondsSince(t0);
   return out;
+}
+
+std::string experimentLabel(const ExperimentConfig& config) {
+  return config.height_reference == toolpath::HeightReference::kNominal
+             ? config.id
+             : config.id + "_" + std::string(toolpath::heightReferenceName(config.height_reference));
 }
 
 }  // namespace smoothsim::experiments

@@ -4,10 +4,11 @@
 //   → execution through the true robot (compensated with that model, or not: BC) → removal
 //   (engine B) of the group's initial surface → metrology (piston/tilt removed, 1–10 mm FFT
 //   band-pass, aperture) of the initial and the final surface, incl. a cross-section.
-// Configs: experiments/configs/exp{1,2,3}.toml (format in experiments/README.md). The removal
-// sections ([surface], [tool], [process], [engine]) are those of `smoothsim simulate` and are read
-// by its parser (simulate_config.hpp); this file adds [experiment], [calibration], [metrology],
-// [quick], [fit] and the [[group]] list.
+// Configs: experiments/configs/exp{1,2,3}.toml (format in experiments/README.md). Every key is an
+// entry of the key registry (config_keys.hpp), which parses both this config and the one of
+// `smoothsim simulate`: the removal sections ([surface], [tool], [process], [path], [engine])
+// fill `removal`; [experiment], [calibration], [metrology], [quick] and the [[group]] list the
+// fields below; [fit] is the record `experiment fit` writes.
 
 #include <cstdint>
 #include <functional>
@@ -29,6 +30,7 @@
 #include "toolpath/execution.hpp"
 #include "toolpath/path.hpp"
 #include "toolpath/placement.hpp"
+#include "toolpath/touch_off.hpp"
 
 namespace smoothsim::experiments {
 
@@ -41,8 +43,8 @@ struct PaperValues {
 struct GroupConfig {
   std::string name;    ///< as the config spells it ("BC", "M1", "M3", "M5", "CILM"): a label;
                        ///< `toolpath --group` finds it through groups.hpp
-  std::string method;  ///< identifier (calibration::methodNames()), "none" (BC) or
-                       ///< "true-geometry" (groups.hpp)
+  std::string method = "none";  ///< identifier (calibration::methodNames()), "none" (BC) or
+                                ///< "true-geometry" (groups.hpp)
   std::uint64_t surface_seed = 1;  ///< seed of this group's initial-surface background (own
                                    ///< part); the config's default is 1 + the group's index
   PaperValues paper;
@@ -52,11 +54,18 @@ struct ExperimentConfig {
   std::string id;     ///< "I", "II", "III"
   std::string title;
   std::string path;   ///< the config file
+  std::string asphere_id;  ///< [experiment] asphere: whose asphere (experimentAsphere); default id
   toolpath::Asphere asphere;
   SimulateConfig removal;  ///< [surface], [tool], [process], [engine] (simulate's parser)
+  // [process], the experiment's keys (simulate has no robot): how the operator sets the tool
+  // height (toolpath/touch_off.hpp). height_reference = "nominal" (default; the paper's NC code)
+  // or "touch_off"; touch_off_x_mm, touch_off_y_mm: where the tool is brought onto the part,
+  // part frame, on the part (default the part centre).
+  toolpath::HeightReference height_reference = toolpath::HeightReference::kNominal;
+  Eigen::Vector2d touch_off_xy_m = Eigen::Vector2d::Zero();  ///< [m]
   // [calibration]
   std::string scenario = "paper_tx200";
-  std::uint64_t scenario_seed = 20230919;
+  std::uint64_t scenario_seed = calibration::ScenarioOptions{}.seed;
   int calibration_poses = 150;     ///< one protocol case (paper §3.2.1: 150 samples)
   double train_fraction = 0.8;
   /// The reflector at the tool's contact point (paper §2: "the SMR replaces the smoothing tool"),
@@ -70,28 +79,50 @@ struct ExperimentConfig {
   double aperture_fraction = 0.8;
   double band_min_mm = 1.0, band_max_mm = 10.0;
   double cross_section_angle_deg = 0.0;
-  // [quick]: overrides of the removal/calibration settings for --quick
+  // [quick]: the coarser grid and dwell step of --quick (same passes and calibration poses:
+  // the physics regime of the default; issue 15 item 5)
   double quick_spacing_mm = 0.4;
-  int quick_passes = 2;
   double quick_step_mm = 1.0;
-  int quick_calibration_poses = 60;
-  // [fit]
-  std::map<std::string, std::string> fit;  ///< what `experiment fit` stored (date, values)
+  bool quick_fft_measure = false;  ///< FFTW_ESTIMATE: planning would dominate a small run
+  // [fit.nominal], [fit.touch_off]: what `experiment fit` stored under each height reference,
+  // flattened "<reference>.<key>" → value (date, values; a legacy [fit] table: "<key>").
+  std::map<std::string, std::string> fit;
+  /// The removal options with [fit.<reference>]'s fitted values, for each reference other than
+  /// height_reference whose fit the config stores: what a run under that reference uses, so each
+  /// regime meets the paper at its own best process (the key lines hold height_reference's).
+  /// Only the removal options (tool, process physics) follow a fit; the surface and the path are
+  /// the key lines' under every reference.
+  std::map<toolpath::HeightReference, removal::SimulationOptions> removal_fitted;
   std::vector<GroupConfig> groups;
 };
 
 /// Reads and validates a config. Throws std::runtime_error (file/TOML) or std::invalid_argument
-/// (naming the key and its line).
-ExperimentConfig loadExperimentConfig(const std::string& path);
+/// (naming the key and its line). `max_grid_pixels`: the simulated surface's grid limit
+/// (removal::InitialSurfaceSpec::max_grid_pixels; the CLI's --max-grid-pixels).
+ExperimentConfig loadExperimentConfig(
+    const std::string& path, std::uint64_t max_grid_pixels = removal::kDefaultMaxGridPixels);
 
 /// The same from an already parsed table (e.g. a config with a sweep's overrides applied):
 /// `source` names it in the messages and becomes ExperimentConfig::path; each key's line is
 /// that of its node's own source.
-ExperimentConfig loadExperimentConfig(const toml::table& root, const std::string& source);
+ExperimentConfig loadExperimentConfig(
+    const toml::table& root, const std::string& source,
+    std::uint64_t max_grid_pixels = removal::kDefaultMaxGridPixels);
 
 struct RunOptions {
   bool quick = false;                 ///< apply [quick]
   std::optional<std::uint64_t> seed;  ///< replaces every seed by seed + offset (scenario, surfaces)
+  /// Replaces [process] height_reference (`experiment run --height-reference`).
+  std::optional<toolpath::HeightReference> height_reference;
+  /// Also rerun each group's removal per error-budget variant (experiments/lib/budget.hpp;
+  /// `experiment run --budget`): fills GroupResult::budget.
+  bool budget = false;
+};
+
+/// The final band-passed statistics of one error-budget variant (experiments/lib/budget.hpp).
+struct BudgetOutcome {
+  std::string variant;  ///< toolpath::budgetVariants() name
+  double final_pv_m = 0.0, final_rms_m = 0.0;
 };
 
 /// Everything one group produced.
@@ -100,8 +131,13 @@ struct GroupResult {
   double calibration_test_rmse_m = 0.0;   ///< of the identified model (BC: the nominal)
   std::string calibration_summary;        ///< BriefReport of the identifier (BC: empty)
   double identify_time_s = 0.0;           ///< of the identifier (BC, TRUTH: 0)
+  /// The compensation model (world frame, carrying the tool); none for BC.
+  std::optional<kinematics::RobotModel> identified;
   toolpath::Path path;
   toolpath::Execution execution;          ///< every dwell point: target, commanded, actual, q
+                                          ///< (error: after the touch-off, if any)
+  toolpath::HeightReference height_reference = toolpath::HeightReference::kNominal;
+  std::optional<toolpath::TouchOff> touch_off;  ///< as performed (touch_off reference only)
   toolpath::PathErrorStatistics path_errors;  ///< over the clear aperture
   std::vector<toolpath::PathError> errors;  ///< per dwell point (zero at failed IK points)
   metrology::Surface initial, final_surface;
@@ -109,6 +145,7 @@ struct GroupResult {
   metrology::Profile initial_cross, final_cross;   ///< through the centre, in the aperture
   removal::SimulationSummary removal;
   removal::PressureStats pressure;
+  std::vector<BudgetOutcome> budget;  ///< one per budget variant; empty unless asked for
   double time_s = 0.0;
 };
 
@@ -122,6 +159,10 @@ struct ExperimentResult {
 
 /// Progress reports: (stage text). The caller decides whether and how to print.
 using ProgressFn = std::function<void(const std::string&)>;
+
+/// `base + offset` (a seed derived from another; `what` names it), or std::invalid_argument
+/// naming the seed when the sum does not fit in uint64 (it would wrap silently onto another seed).
+std::uint64_t derivedSeed(std::uint64_t base, std::uint64_t offset, const std::string& what);
 
 /// The config with --quick / --seed applied (what runExperiment uses).
 ExperimentConfig effectiveConfig(const ExperimentConfig& config, const RunOptions& options);
@@ -151,9 +192,22 @@ ExperimentSetup prepareExperiment(const ExperimentConfig& config, const RunOptio
 /// TRUTH: the true geometry), identified with seed scenario_seed + index, and the execution of
 /// the path through the true robot (compensated with that model or not). The one wiring of a
 /// group: `experiment run`, `toolpath`, the fit and the sweep all call it.
-/// Fills config, calibration_*, identify_time_s, path, execution, path_errors, errors.
+/// Then puts the group under the config's height reference (referencedGroup).
+/// Fills config, calibration_*, identify_time_s, identified, path, execution, height_reference,
+/// touch_off, path_errors, errors.
 GroupResult executeGroup(const ExperimentSetup& setup, std::size_t index,
                          const ProgressFn& progress = {});
+
+/// `nominal` (a group executed under the nominal reference) under `reference`. touch_off: the
+/// tool is brought onto the part at setup.config.touch_off_xy_m through the same controller and
+/// robot as the path (a compensated group with its own model: toolpath::touchOff()), and the
+/// normal error found there is taken off every dwell point's e_n (lateral and tilt unchanged);
+/// path_errors and errors follow. nominal: the group as it is.
+GroupResult referencedGroup(const ExperimentSetup& setup, const GroupResult& nominal,
+                            toolpath::HeightReference reference);
+
+/// The error of every dwell point of `execution` (zero where the IK failed): GroupResult::errors.
+std::vector<toolpath::PathError> pathErrors(const toolpath::Execution& execution);
 
 /// The smoothing of an executed group: its own initial surface, removal with `options` along
 /// the path and its errors, metrology of the initial and final surface (+ cross-sections).
@@ -164,5 +218,17 @@ void smoothGroup(const ExperimentSetup& setup, const removal::SimulationOptions&
 /// Runs every group of `config` (after effectiveConfig).
 ExperimentResult runExperiment(const ExperimentConfig& config, const RunOptions& options,
                                const ProgressFn& progress = {});
+
+/// The same under each of `references` (options.height_reference is ignored), one result per
+/// reference in that order, each with config.height_reference set: the calibration,
+/// identification and execution are shared, only the touch-off and the removal are per
+/// reference. Each result's time_s is the wall time of the whole shared run.
+std::vector<ExperimentResult> runExperimentUnder(
+    const ExperimentConfig& config, const RunOptions& options,
+    const std::vector<toolpath::HeightReference>& references, const ProgressFn& progress = {});
+
+/// How outputs name an experiment run under its reference: the id ("I") under nominal,
+/// id + "_touch_off" under touch_off (HDF5 groups /exp_<label>, report image names).
+std::string experimentLabel(const ExperimentConfig& config);
 
 }  // namespace smoothsim::experiments

@@ -1,9 +1,11 @@
 #pragma once
 // The TOML configuration of `smoothsim simulate` (example: experiments/configs/
-// simulate_example.toml). Sections [surface], [tool], [process], [errors], [engine]; every key
-// carries its unit in the name. Unknown keys, wrong types and out-of-range values throw
-// std::invalid_argument naming the file, the key and its line.
+// simulate_example.toml). Sections [surface], [tool], [process], [path], [errors], [engine];
+// every key carries its unit in the name and is an entry of the key registry (config_keys.hpp),
+// which parses it. Unknown keys, wrong types and out-of-range values throw std::invalid_argument
+// naming the file, the key and its line.
 
+#include <cstdint>
 #include <map>
 #include <string>
 #include <vector>
@@ -21,10 +23,11 @@ struct SimulateConfig {
   std::string preset = "I";               ///< [surface] preset the surface keys start from
   removal::InitialSurfaceSpec surface = removal::InitialSurfaceSpec::ExperimentI();
   removal::SimulationOptions options;
-  toolpath::PathOptions path;             ///< [process] the raster (planar or over the asphere)
+  toolpath::PathOptions path;             ///< [path] pattern, pitch, feed, passes (planar or over
+                                          ///< the asphere); old spellings in [process] accepted
   toolpath::PathError errors;             ///< [errors] applied at every dwell point
   double normal_error_gradient = 0.0;     ///< [errors] de_n/dx [m/m]
-  /// Every key read: "section.key" → line in the file.
+  /// Every key read: "section.key" (the registry's spelling; "group[i].key") → line in the file.
   std::map<std::string, int> key_lines;
 };
 
@@ -38,12 +41,18 @@ toml::table parseTomlText(const std::string& text, const std::string& source);
 
 /// Parses and validates the file. Throws std::runtime_error if it cannot be read or is not TOML
 /// (with the line), std::invalid_argument for unknown keys / bad values (with key and line).
-SimulateConfig parseSimulateConfig(const std::string& path);
+/// `max_grid_pixels` replaces the surface's InitialSurfaceSpec::max_grid_pixels (checked here).
+SimulateConfig parseSimulateConfig(const std::string& path,
+                                   std::uint64_t max_grid_pixels = removal::kDefaultMaxGridPixels);
 
 /// The same from an already parsed table; `source` names it in the messages (the lines are those
-/// of the nodes' own source). With `only_sections`, the other top-level entries are skipped (the
-/// caller reads them: the experiment config's own sections).
+/// of the nodes' own source).
 SimulateConfig parseSimulateConfig(const toml::table& root, const std::string& source,
-                                   const std::vector<std::string>& only_sections = {});
+                                   std::uint64_t max_grid_pixels = removal::kDefaultMaxGridPixels);
+
+/// The constraints between keys (the core's IsValid of the surface, tool, process, engine and
+/// path, each key's own range being the registry's): std::invalid_argument naming `source`, the
+/// constraint (SI units) and the keys of the sections involved with their lines.
+void checkSimulateConfig(const SimulateConfig& config, const std::string& source);
 
 }  // namespace smoothsim::experiments

@@ -11,6 +11,7 @@
 
 #include <fmt/format.h>
 
+#include "experiments/lib/config_keys.hpp"
 #include "experiments/lib/simulate_config.hpp"
 
 namespace smoothsim::experiments {
@@ -81,17 +82,6 @@ json toJson(const toml::node& node) {
   return tomlText(node);  // dates, times, tables
 }
 
-/// Keys that --quick replaces (effectiveConfig), and what to do instead.
-const std::map<std::string, std::string>& quickReplaced() {
-  static const std::map<std::string, std::string> k{
-      {"process.passes", "its [quick] section replaces it; sweep quick.passes"},
-      {"process.step_mm", "its [quick] section replaces it; sweep quick.step_mm"},
-      {"surface.spacing_mm", "its [quick] section replaces it; sweep quick.spacing_mm"},
-      {"calibration.poses", "its [quick] section replaces it; sweep quick.calibration_poses"},
-      {"engine.fft_measure", "--quick always plans with FFTW_ESTIMATE"}};
-  return k;
-}
-
 /// Moves (or, with copy, copies) `value` into table[key]. Moving keeps the node's source, so the
 /// config parser's messages give the line of the value in the sweep file.
 void assign(toml::table& table, const std::string& key, toml::node& value, bool copy) {
@@ -137,6 +127,15 @@ void applyOverride(toml::table& root, const std::string& key, toml::node& value)
             ? fmt::format("the base config has no [[group]] named '{}' (groups: {})", parts[1], names)
             : std::string("expected group.<key> or group.<name>.<key>"));
   }
+  // The key under another spelling (an alias such as process.pitch_mm for path.pitch_mm) gives
+  // way to the override.
+  const ConfigKey& entry = *findConfigKey(key);
+  for (const std::string& s : entry.spellings()) {
+    const std::size_t dot = s.find('.');
+    if (toml::table* section = root.get_as<toml::table>(s.substr(0, dot)); section && s != key) {
+      section->erase(s.substr(dot + 1));
+    }
+  }
   toml::table* t = &root;
   for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
     if (!t->contains(parts[i])) t->insert(parts[i], toml::table{});
@@ -165,8 +164,11 @@ json valueAt(const toml::table& root, const std::string& key) {
     }
     return nullptr;
   }
-  const toml::node* n = root.at_path(key).node();
-  return n ? toJson(*n) : json(nullptr);
+  const ConfigKey& entry = *findConfigKey(key);
+  for (const std::string& s : entry.spellings()) {
+    if (const toml::node* n = root.at_path(s).node()) return toJson(*n);
+  }
+  return nullptr;
 }
 
 /// Where one override's value sits in the sweep file, found again in a fresh parse.
@@ -181,6 +183,22 @@ toml::node& overrideNode(toml::table& sweep, const SweepOverride& o) {
                                [&](const auto& l) { return l.first == o.key; });
   assert(it != leaves.end());
   return o.grid ? *it->second->as_array()->get(o.element) : *it->second;
+}
+
+/// The registry's key of an override ("group.<name>.<key>" and "group.<key>" are group keys), or
+/// std::invalid_argument naming its place in the sweep file.
+const ConfigKey& sweptKey(const SweepOverride& o) {
+  std::vector<std::string> parts = splitKey(o.key);
+  std::string dotted = o.key;
+  if (parts[0] == "group" && parts.size() == 3) dotted = "group." + parts[2];
+  const ConfigKey* key = parts.size() >= 2 ? findConfigKey(dotted) : nullptr;
+  if (!key || key->section == "errors" || (parts[0] == "group") != (key->section == "group") ||
+      (parts[0] != "group" && parts.size() != 2) || parts.size() > 3) {
+    throw std::invalid_argument(
+        o.where + ": unknown key (a key of the experiment config: section.key, group.<key> or "
+                  "group.<name>.<key>)");
+  }
+  return *key;
 }
 
 /// The base config table with the overrides applied (both files parsed afresh from their text,
@@ -345,27 +363,26 @@ SweepSpec loadSweep(const std::string& path, bool quick) {
     }
   }
 
-  // Each value alone on the base config first, so a bad one is named by its key and line.
+  // Each value against its key's kind, range and --quick rule (the registry), so a bad one is
+  // named by its place in the sweep file; constraints between keys are checked per case below.
   std::set<std::string> checked;
   for (const std::vector<SweepOverride>& overrides : per_case) {
     for (const SweepOverride& o : overrides) {
-      const auto replaced = quickReplaced().find(o.key);
-      if (quick && replaced != quickReplaced().end()) {
-        throw std::invalid_argument(o.where + ": has no effect with --quick (" + replaced->second + ")");
+      if (!checked.insert(o.where).second) continue;
+      const ConfigKey& key = sweptKey(o);
+      if (quick && !key.quick_key.empty()) {
+        throw std::invalid_argument(fmt::format(
+            "{}: has no effect with --quick (its [quick] section replaces it; sweep {})", o.where,
+            key.quick_key));
       }
-      if (!quick && o.key.rfind("quick.", 0) == 0) {
+      if (!quick && key.section == "quick") {
         throw std::invalid_argument(o.where + ": has no effect without --quick");
       }
-      if (!checked.insert(o.where).second) continue;
+      (void)checkedKeyValue(key, overrideNode(root, o), o.where);
       try {
-        loadExperimentConfig(caseTable(spec, {o}), spec.base_path);
-      } catch (const std::exception& e) {
-        // The config parser names the key and the line of its node, which came from the sweep
-        // file: `where` says both already.
-        std::string why = e.what();
-        const std::string prefix = fmt::format("{}: key '{}' (line {}): ", spec.base_path, o.key, o.line);
-        if (why.rfind(prefix, 0) == 0) why = why.substr(prefix.size()) + " (base " + spec.base_path + ")";
-        throw std::invalid_argument(o.where + ": " + why);
+        (void)caseTable(spec, {o});  // a group name the base config does not have
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(o.where + ": " + e.what());
       }
     }
   }

@@ -42,11 +42,11 @@ struct Outcome {
   std::string error;  ///< when not
 };
 
-Outcome runSafely(const SweepSpec& spec, std::size_t index) {
+Outcome runSafely(const CaseList& cases, std::size_t index) {
   Outcome o;
   o.index = index;
   try {
-    o.record = runSweepCase(spec, spec.cases.at(index));
+    o.record = cases.run(index);
     o.ok = true;
   } catch (const std::exception& e) {
     o.error = e.what();
@@ -83,41 +83,50 @@ std::string receiveText(const MPI_Status& probed) {
   return text;
 }
 
-/// Rank 0's side: the queue of cases, and what happens when one is finished (write, report).
+/// Rank 0's side: the queues of cases (rank 0's own, and any rank's), and what happens when one
+/// is finished (write, report).
 class Master {
  public:
-  Master(const SweepSpec& spec, const std::vector<std::size_t>& todo,
-         const SweepCaseWriter& write, const SweepRunOptions& options)
-      : spec_(spec), todo_(todo), write_(write), options_(options), t0_(Clock::now()) {}
+  Master(const CaseList& cases, const std::vector<std::size_t>& todo, const CaseWriter& write,
+         const SweepRunOptions& options)
+      : cases_(cases), total_(todo.size()), write_(write), options_(options), t0_(Clock::now()) {
+    for (const std::size_t i : todo) {
+      (cases.rank0_only && cases.rank0_only(i) ? own_ : shared_).push_back(i);
+    }
+  }
 
-  std::optional<std::size_t> next() {
+  /// The next case for a thread of rank 0 (`rank0`: its own cases first) or of another rank.
+  std::optional<std::size_t> next(bool rank0) {
     const std::lock_guard<std::mutex> lock(mutex_);
-    if (next_ == todo_.size()) return std::nullopt;
-    return todo_[next_++];
+    std::deque<std::size_t>& queue = rank0 && !own_.empty() ? own_ : shared_;
+    if (queue.empty()) return std::nullopt;
+    const std::size_t i = queue.front();
+    queue.pop_front();
+    return i;
   }
 
   void finished(const Outcome& o, int rank) {
     const std::lock_guard<std::mutex> lock(mutex_);
-    const SweepCase& c = spec_.cases.at(o.index);
+    const std::string id = cases_.id(o.index);
     std::string problem = o.error;
     if (o.ok) {
       try {
-        write_(c, o.record);
+        write_(o.index, o.record);
       } catch (const std::exception& e) {
         problem = e.what();
       }
     }
     ++seen_;
     if (!problem.empty()) {
-      summary_.failures.push_back(c.id + ": " + problem);
-      say(fmt::format("sweep: case {} FAILED (rank {}): {}", c.id, rank, problem));
+      summary_.failures.push_back(id + ": " + problem);
+      say(fmt::format("case {} FAILED (rank {}): {}", id, rank, problem));
       return;
     }
     ++summary_.finished;
     const double elapsed = secondsSince(t0_);
-    const std::size_t left = todo_.size() - seen_;
-    say(fmt::format("sweep: [{}/{}] case {} done in {:.1f} s (rank {}); {} left, ETA {:.0f} s",
-                    options_.already_done + summary_.finished, spec_.cases.size(), c.id,
+    const std::size_t left = total_ - seen_;
+    say(fmt::format("[{}/{}] case {} done in {:.1f} s (rank {}); {} left, ETA {:.0f} s",
+                    options_.already_done + summary_.finished, cases_.count, id,
                     o.record.value("time_s", 0.0), rank, left,
                     elapsed / static_cast<double>(seen_) * static_cast<double>(left)));
   }
@@ -131,19 +140,20 @@ class Master {
   void say(const std::string& line) const {
     if (options_.log) options_.log(line);
   }
-  const SweepSpec& spec_;
-  const std::vector<std::size_t>& todo_;
-  const SweepCaseWriter& write_;
+  const CaseList& cases_;
+  std::size_t total_;
+  const CaseWriter& write_;
   const SweepRunOptions& options_;
   Clock::time_point t0_;
   std::mutex mutex_;
-  std::size_t next_ = 0, seen_ = 0;
+  std::deque<std::size_t> own_, shared_;
+  std::size_t seen_ = 0;
   SweepRunSummary summary_;
 };
 
 /// A rank > 0: its main thread fetches a case from rank 0 whenever a thread is free, hands it
 /// over, and sends each outcome back.
-void serveAsWorker(const SweepSpec& spec, int threads) {
+void serveAsWorker(const CaseList& cases, int threads) {
   std::mutex mutex;
   std::condition_variable cv;
   std::deque<long long> inbox;  // case indices for the threads, -1 = stop
@@ -160,7 +170,7 @@ void serveAsWorker(const SweepSpec& spec, int threads) {
           inbox.pop_front();
         }
         if (index < 0) return;
-        Outcome o = runSafely(spec, static_cast<std::size_t>(index));
+        Outcome o = runSafely(cases, static_cast<std::size_t>(index));
         {
           const std::lock_guard<std::mutex> lock(mutex);
           outbox.push_back(std::move(o));
@@ -222,7 +232,7 @@ void serveWorkers(Master& master, int size) {
     }
     const std::string text = receiveText(status);
     if (status.MPI_TAG == kTagRequest) {
-      const std::optional<std::size_t> index = master.next();
+      const std::optional<std::size_t> index = master.next(false);
       long long reply = index ? static_cast<long long>(*index) : -1;
       MPI_Send(&reply, 1, MPI_LONG_LONG, status.MPI_SOURCE, kTagCase, MPI_COMM_WORLD);
     } else if (status.MPI_TAG == kTagDone) {
@@ -323,20 +333,28 @@ json runSweepCase(const SweepSpec& spec, const SweepCase& c) {
               {"finished_utc", utcNow()}};
 }
 
-SweepRunSummary runSweepCases(const SweepSpec& spec, const std::vector<std::size_t>& todo,
-                              const SweepCaseWriter& write, const SweepRunOptions& options,
-                              const MpiSession& mpi) {
+CaseList sweepCaseList(const SweepSpec& spec) {
+  CaseList cases;
+  cases.count = spec.cases.size();
+  cases.id = [&spec](std::size_t i) { return spec.cases.at(i).id; };
+  cases.run = [&spec](std::size_t i) { return runSweepCase(spec, spec.cases.at(i)); };
+  return cases;
+}
+
+SweepRunSummary runCases(const CaseList& cases, const std::vector<std::size_t>& todo,
+                         const CaseWriter& write, const SweepRunOptions& options,
+                         const MpiSession& mpi) {
   assert(options.threads >= 1);  // the command checks it before the ranks start
   if (mpi.rank() != 0) {
-    serveAsWorker(spec, options.threads);
+    serveAsWorker(cases, options.threads);
     return {};
   }
-  Master master(spec, todo, write, options);
+  Master master(cases, todo, write, options);
   std::vector<std::thread> pool;
   for (int t = 0; t < options.threads; ++t) {
     pool.emplace_back([&] {
-      while (const std::optional<std::size_t> index = master.next()) {
-        master.finished(runSafely(spec, *index), 0);
+      while (const std::optional<std::size_t> index = master.next(true)) {
+        master.finished(runSafely(cases, *index), 0);
       }
     });
   }

@@ -1,5 +1,6 @@
 #pragma once
-// Running the cases of a sweep (experiments/lib/sweep.hpp): in one process with worker threads, and
+// Running independent cases — the cases of a sweep (experiments/lib/sweep.hpp), the realisations
+// of `experiment run --realisations` (realisations.hpp) — in one process with worker threads, and
 // across processes and machines with MPI (OpenMPI; `mpirun -np N smoothsim sweep ...`).
 //
 // Threads: the cases are independent and the core is re-entrant (no globals; the only shared
@@ -54,6 +55,22 @@ class MpiSession {
 /// case_id, case_index, inputs_hash, values, and per group the columns of sweepGroupColumns().
 nlohmann::json runSweepCase(const SweepSpec& spec, const SweepCase& c);
 
+/// What the runner works through: `count` independent cases; case i is computed by run(i) into
+/// a JSON record. Every rank builds the same list (from the same inputs), so an index names the
+/// same case everywhere. A sweep is one (sweepCaseList); the realisations of `experiment run
+/// --realisations` are another (experiments/lib/realisations.hpp).
+struct CaseList {
+  std::size_t count = 0;
+  std::function<std::string(std::size_t)> id;      ///< names case i in progress lines and failures
+  std::function<nlohmann::json(std::size_t)> run;  ///< computes case i; a throw = the case failed
+  /// Cases that only rank 0's own threads take (a result that must stay in rank 0's process);
+  /// empty: every case may go to any rank.
+  std::function<bool(std::size_t)> rank0_only;
+};
+
+/// The cases of a sweep: id = SweepCase::id, run = runSweepCase.
+CaseList sweepCaseList(const SweepSpec& spec);
+
 struct SweepRunOptions {
   int threads = 1;  ///< worker threads per process (rank), >= 1
   /// Progress lines (case done, n/total, ETA; failures), called on rank 0 only, serialized.
@@ -67,16 +84,17 @@ struct SweepRunSummary {
   double wall_s = 0.0;
 };
 
-/// Stores one finished case (the record of runSweepCase); called on rank 0, serialized. The CLI
-/// passes experiments/io/sweep_store.hpp's writeSweepCase. A throw counts as a failed case.
-using SweepCaseWriter = std::function<void(const SweepCase&, const nlohmann::json& record)>;
+/// Stores one finished case (index into the CaseList, its record); called on rank 0,
+/// serialized. The sweep passes experiments/io/sweep_store.hpp's writeSweepCase. A throw counts
+/// as a failed case.
+using CaseWriter = std::function<void(std::size_t index, const nlohmann::json& record)>;
 
-/// Rank 0: runs the cases `todo` (indices into spec.cases) on this rank's threads and on the
+/// Rank 0: runs the cases `todo` (indices into `cases`) on this rank's threads and on the
 /// other ranks, and stores each result with `write` as it arrives. A failing case is
 /// reported and not written (a rerun retries it). Other ranks: serve rank 0 until it has no
 /// case left (`todo` and `write` unused). Every rank returns when all cases are done.
-SweepRunSummary runSweepCases(const SweepSpec& spec, const std::vector<std::size_t>& todo,
-                              const SweepCaseWriter& write, const SweepRunOptions& options,
-                              const MpiSession& mpi);
+SweepRunSummary runCases(const CaseList& cases, const std::vector<std::size_t>& todo,
+                         const CaseWriter& write, const SweepRunOptions& options,
+                         const MpiSession& mpi);
 
 }  // namespace smoothsim::experiments

@@ -1,11 +1,11 @@
 # smoothsim::metrology_io — surface file formats (MetroPro .dat, Zygo .datx, Gwyddion .gsf,
-# CSV/xyz, our HDF5 schema), PNG false-colour maps (OpenCV) and PNG plots (PLplot).
+# CSV/xyz, our HDF5 schema), PNG false-colour maps (OpenCV) and PNG/SVG/CSV figures (PLplot).
 # OpenCV and PLplot are private to this target (DESIGN.md §2); HDF5 comes with common_io.
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
 
 smoothsim_module(NAME metrology_io
   SOURCES binary_reader.cpp metropro.cpp datx.cpp gsf.cpp surface_h5.cpp xyz.cpp read_surface.cpp
-          png_file.cpp map_png.cpp plot.cpp psd_csv.cpp
+          png_file.cpp map_png.cpp figure_style.cpp figure_csv.cpp plot.cpp psd_csv.cpp
   PUBLIC_DEPS smoothsim::metrology smoothsim::common_io
   PRIVATE_DEPS ${OpenCV_LIBS} PkgConfig::PLPLOT fmt::fmt)

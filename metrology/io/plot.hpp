@@ -1,8 +1,12 @@
 #pragma once
-// Small reusable PNG plotting API over PLplot (pngcairo device): line/point plots with optional
-// log axes and error bars (PSD curves, convergence curves), and grouped bar charts with error bars
-// (metric comparisons). White background, black axes and labels, a fixed colour cycle, a legend
-// when series have labels. Used by `smoothsim measure` and by the calibration/experiment reports.
+// Small reusable plotting API over PLplot's cairo devices: line/point plots with optional log axes
+// and error bars (PSD curves, convergence curves), and grouped bar charts with error bars (metric
+// comparisons). One figure style (figure_style.hpp): white background, black axes, a tick label
+// on every decade (and at 2 and 5 on short log axes, linear under one decade), category labels
+// that never overlap, margins sized to the labels, a fixed colour cycle, a legend when series have
+// labels. Each figure is written as PNG (memcairo), SVG (svgcairo, vector; the title and axis
+// labels also as its <title>/<desc>) and CSV of the plotted values (figure_csv.hpp). Used by
+// `smoothsim measure`, `toolpath` and the calibration/experiment reports.
 //
 // Text is UTF-8 (cairo renders "nm²·mm", "µm", "Δ"). PLplot keeps global state: these functions
 // are not thread-safe (call them from one thread); each call opens and closes its own stream.
@@ -45,25 +49,44 @@ struct LinePlot {
 
 /// One bar per category per series (grouped side by side), with optional ± error bars.
 struct BarSeries {
-  std::string label;            ///< legend entry
-  std::vector<double> values;   ///< one per category, finite (> 0 on a log axis)
-  std::vector<double> errors;   ///< empty or one per category, ≥ 0
+  std::string label;  ///< legend entry
+  /// One per category, finite (> 0 on a log axis); nullopt = no value (e.g. the paper gives
+  /// none): its slot stays empty with an "n/a" mark, and the legend entry says so.
+  std::vector<std::optional<double>> values;
+  std::vector<double> errors;  ///< empty or one per category, ≥ 0 (ignored where no value)
 };
 
 struct BarChart {
   std::string title;
   std::string x_label;
   std::string y_label;
-  std::vector<std::string> categories;  ///< labels under the bar groups
+  std::vector<std::string> categories;  ///< labels under the bar groups (turned 90° if too wide)
   std::vector<BarSeries> series;
   bool log_y = false;
   int width_px = 960;
   int height_px = 640;
 };
 
-/// Writes the plot to `png_path` (parent directory must exist).
+/// The files of one figure.
+struct FigureFiles {
+  std::filesystem::path png;  ///< raster, width_px × height_px
+  std::filesystem::path svg;  ///< vector, the same drawing (width_px × height_px pt)
+  std::filesystem::path csv;  ///< the plotted values, units in the header (figure_csv.hpp)
+};
+
+/// Writes <stem>.png, <stem>.svg and <stem>.csv (parent directory must exist), each atomically.
+FigureFiles writeLinePlot(const LinePlot& plot, const std::filesystem::path& stem);
+/// Writes <stem>.png, <stem>.svg and <stem>.csv (parent directory must exist), each atomically.
+FigureFiles writeBarChart(const BarChart& chart, const std::filesystem::path& stem);
+
+/// Writes the plot to `png_path` only (parent directory must exist).
 void writeLinePlotPng(const LinePlot& plot, const std::filesystem::path& png_path);
-/// Writes the bar chart to `png_path` (parent directory must exist).
+/// Writes the plot to `svg_path` only (parent directory must exist).
+void writeLinePlotSvg(const LinePlot& plot, const std::filesystem::path& svg_path);
+
+/// `s` with <, > and & escaped for XML/HTML text and attribute values in double quotes.
+std::string xmlEscaped(const std::string& s);
+/// Writes the bar chart to `png_path` only (parent directory must exist).
 void writeBarChartPng(const BarChart& chart, const std::filesystem::path& png_path);
 
 }  // namespace smoothsim::metrology::io

@@ -2,8 +2,10 @@
 # CLI11), io/ (the result store), cli/ (end to end through the commands or the binary).
 smoothsim_test(NAME experiments_lib_test
                SOURCES lib/config_test.cpp lib/fit_test.cpp lib/sweep_test.cpp
+                       lib/second_reflector_test.cpp lib/height_reference_test.cpp lib/budget_test.cpp
                DEPS smoothsim_experiments)
-smoothsim_test(NAME experiments_io_test SOURCES io/sweep_store_test.cpp
+smoothsim_test(NAME experiments_io_test SOURCES io/sweep_store_test.cpp io/realisation_store_test.cpp
+                       io/summary_reference_test.cpp
                DEPS smoothsim_experiments_io)
 # `experiment run` / `check` in process through the commands (the CLI library).
 smoothsim_test(NAME experiments_cli_test SOURCES cli/experiment_run_test.cpp DEPS smoothsim_cli)
@@ -11,7 +13,9 @@ smoothsim_test(NAME experiments_cli_test SOURCES cli/experiment_run_test.cpp DEP
 # The report page in headless Chromium (skipped, exit 77, where chromium is not installed).
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 add_executable(report_render_test cli/report_render_test.cpp)
-target_link_libraries(report_render_test PRIVATE ${OpenCV_LIBS} smoothsim_warnings)
+find_package(nlohmann_json 3 REQUIRED)
+target_link_libraries(report_render_test PRIVATE ${OpenCV_LIBS} PkgConfig::HDF5
+                      nlohmann_json::nlohmann_json smoothsim_warnings)
 add_test(NAME experiments:report_renders_in_headless_chromium
          COMMAND report_render_test $<TARGET_FILE:smoothsim> ${PROJECT_SOURCE_DIR}/experiments/configs)
 set_tests_properties(experiments:report_renders_in_headless_chromium PROPERTIES
@@ -27,6 +31,12 @@ string(REGEX MATCHALL "\n[a-z_]+:[a-z_]+ \\| " bad_input_rows "\n${bad_input_tab
 foreach(row IN LISTS bad_input_rows)
   string(REGEX MATCH "[a-z_]+:[a-z_]+" case "${row}")
   string(REPLACE ":" "_" scratch "${case}")
+  # ASan's allocator aborts on a request above its limit (or, with allocator_may_return_null,
+  # prints its own warning line) instead of letting operator new throw std::bad_alloc: the
+  # one-line out-of-memory message is tested in the plain build only.
+  if(SMOOTHSIM_SANITIZE AND case MATCHES "out_of_memory")
+    continue()
+  endif()
   add_test(NAME bad_input:${case}
            COMMAND ${CMAKE_COMMAND} -DBIN=$<TARGET_FILE:smoothsim> -DTABLE=${SMOOTHSIM_BAD_INPUT_TABLE}
                    -DROW=${case} -DDATA=${CMAKE_CURRENT_SOURCE_DIR}/bad_input
@@ -80,4 +90,14 @@ target_link_libraries(toolpath_wiring_test PRIVATE nlohmann_json::nlohmann_json 
 add_test(NAME experiments:toolpath_and_experiment_run_share_the_wiring
          COMMAND toolpath_wiring_test $<TARGET_FILE:smoothsim> ${PROJECT_SOURCE_DIR}/experiments/configs
          WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-set_tests_properties(experiments:toolpath_and_experiment_run_share_the_wiring PROPERTIES TIMEOUT 300)
+# --quick keeps the default's 12 passes (issue 15): > 300 s under ASan on 2 cores.
+set_tests_properties(experiments:toolpath_and_experiment_run_share_the_wiring PROPERTIES TIMEOUT 1500)
+
+# `experiment run --realisations 3` under mpirun -np 2 = on 2 threads (SKIP, exit 77, without
+# mpirun).
+add_executable(realisations_mpi_test cli/realisations_mpi_test.cpp)
+target_link_libraries(realisations_mpi_test PRIVATE nlohmann_json::nlohmann_json smoothsim_warnings)
+add_test(NAME experiments:realisations_mpi_equals_threads
+         COMMAND realisations_mpi_test $<TARGET_FILE:smoothsim> ${PROJECT_SOURCE_DIR}/experiments/configs
+                 "${SMOOTHSIM_MPIRUN}")
+set_tests_properties(experiments:realisations_mpi_equals_threads PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)

@@ -1,8 +1,7 @@
-# Core metrology tests: every *_test.cpp here is part of the single executable metrology_test.
-# metrology/io tests live in io/ with their own CMakeLists (their engineer's).
-file(GLOB METROLOGY_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+# Core metrology tests: one executable, metrology_test. The metrology/io tests live in io/.
 smoothsim_test(NAME metrology_test
-  SOURCES ${METROLOGY_TEST_SOURCES}
+  SOURCES aperture_test.cpp bandpass_test.cpp detrend_test.cpp evaluate_test.cpp profile_test.cpp
+          psd_test.cpp statistics_test.cpp zernike_test.cpp resample_test.cpp harmonic_fill_test.cpp
   DEPS smoothsim::metrology)
 
 add_subdirectory(io)

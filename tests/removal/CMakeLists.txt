@@ -1,5 +1,5 @@
-# Removal tests: every *_test.cpp here is part of the single executable removal_test.
-file(GLOB REMOVAL_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+# Removal tests: one executable, removal_test.
 smoothsim_test(NAME removal_test
-  SOURCES ${REMOVAL_TEST_SOURCES}
+  SOURCES bonded_layer_test.cpp contact_convergence_test.cpp pattern_engines_test.cpp
+          print_through_test.cpp removal_test.cpp smoothing_factor_test.cpp measured_surface_test.cpp
   DEPS smoothsim::removal smoothsim::toolpath)

@@ -11,7 +11,7 @@
 
 #include "calibration/identifier.hpp"
 #include "calibration/problem.hpp"
-#include "calibration/random.hpp"
+#include "common/random.hpp"
 #include "calibration/scenario.hpp"
 #include "kinematics/forward_kinematics.hpp"
 #include "toolpath/execution.hpp"
@@ -44,11 +44,11 @@ calib::CalibrationProblem paperCase(const calib::PaperScenario& s) {
 }
 
 // 120 random training poses, the rest as test: the draw of `smoothsim toolpath
-// --calibration_seed seed` (partial Fisher–Yates with calibration::Rng).
+// --calibration_seed seed` (partial Fisher–Yates with common::Rng).
 calib::CalibrationProblem randomCase(const calib::PaperScenario& s, std::uint64_t seed) {
   std::vector<std::size_t> order(s.measurements.size());
   std::iota(order.begin(), order.end(), std::size_t{0});
-  calib::Rng rng(seed);
+  smoothsim::common::Rng rng(seed);
   for (std::size_t i = 0; i < 120; ++i) {
     std::swap(order[i], order[i + rng.index(order.size() - i)]);
   }

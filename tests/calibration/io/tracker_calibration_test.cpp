@@ -21,7 +21,7 @@ double rotationAngle(const km::Pose& a, const km::Pose& b) {
 }  // namespace
 
 TEST_CASE("Kabsch recovers a rigid transform exactly", "[calibration_io]") {
-  cal::Rng rng(3);
+  smoothsim::common::Rng rng(3);
   Eigen::Matrix3Xd a(3, 20);
   for (int i = 0; i < 20; ++i) a.col(i) = Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal());
   km::Pose T = km::Pose::Identity();
@@ -105,7 +105,7 @@ TEST_CASE("mm-level DH errors are fitted exactly from the registration: reflecto
   // not reach it; with the centres kept (exact, linear) it is fitted to the noise floor.
   cal::TrackerModel truth = cal::test::trueModel(1, false, false);
   km::ParamVector delta = km::ParamVector::Zero();
-  cal::Rng rng(21);
+  smoothsim::common::Rng rng(21);
   for (int i = 0; i < 30; ++i) delta[i] = (km::isLengthParameter(i) ? 2e-3 : 3e-3) * rng.normal();
   const km::Pose base = truth.identified.world_T_base;
   truth.identified = km::perturbed(truth.nominal, delta);
@@ -167,7 +167,7 @@ TEST_CASE("IdentificationProblem Jacobian (3 reflectors, compliance, gains, weig
   mask.base = mask.tool = true;
   cal::IdentificationProblem p(start, data, {}, mask, {.compliance = true, .joint_gain = true});
   p.setWeights(std::vector<double>(data.size(), 0.7));
-  cal::Rng rng(5);
+  smoothsim::common::Rng rng(5);
   Eigen::VectorXd x(p.numParameters());
   // Base rotation entries: the analytic column is first order at x ≠ 0 (problem.hpp), so keep
   // them at zero; every other entry is exact anywhere.

@@ -1,6 +1,6 @@
 #pragma once
 // Synthetic tracker data generated through a known model (tests only).
-#include "calibration/random.hpp"
+#include "common/random.hpp"
 #include "calibration/tracker_model.hpp"
 #include "kinematics/parameters.hpp"
 
@@ -15,7 +15,7 @@ inline TrackerModel trueModel(int reflectors, bool dh_errors, bool joint_terms) 
   m.nominal = kinematics::irb120();
   kinematics::ParamVector delta = kinematics::ParamVector::Zero();
   if (dh_errors) {
-    Rng rng(7);
+    common::Rng rng(7);
     for (int i = 0; i < 30; ++i) delta[i] = (kinematics::isLengthParameter(i) ? 0.3e-3 : 0.6e-3) * rng.normal();
   }
   m.identified = kinematics::perturbed(m.nominal, delta);
@@ -40,7 +40,7 @@ inline TrackerModel trueModel(int reflectors, bool dh_errors, bool joint_terms) 
 /// `poses` random joint vectors (inside ±limits·0.8), every reflector measured at each, noise
 /// σ [m] per coordinate.
 inline MeasurementSet measure(const TrackerModel& m, int poses, std::uint64_t seed, double sigma_m = 0.0) {
-  Rng rng(seed);
+  common::Rng rng(seed);
   MeasurementSet out;
   for (int p = 0; p < poses; ++p) {
     kinematics::JointVector q;

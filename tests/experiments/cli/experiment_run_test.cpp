@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -20,6 +21,8 @@ namespace {
 namespace fs = std::filesystem;
 const std::string kConfigs = std::string(SMOOTHSIM_TEST_DATA_DIR) + "/../../experiments/configs";
 const std::string kBaseline = std::string(SMOOTHSIM_TEST_DATA_DIR) + "/baseline_quick.json";
+// summary.json of `experiment run all` at default fidelity (regenerate with baseline_quick.json).
+const std::string kDefaultBaseline = std::string(SMOOTHSIM_TEST_DATA_DIR) + "/baseline_default.json";
 
 /// Runs `smoothsim <args>` in process (the commands registered as in main.cpp).
 void runCli(const std::vector<std::string>& args) {
@@ -35,6 +38,24 @@ void runCli(const std::vector<std::string>& args) {
 nlohmann::json readJson(const fs::path& p) {
   std::ifstream in(p);
   return nlohmann::json::parse(in);
+}
+
+/// `j` without its timing keys (time_s, *_time_s), which differ between any two runs.
+nlohmann::json untimed(nlohmann::json j) {
+  if (j.is_object()) {
+    for (auto it = j.begin(); it != j.end();) {
+      const std::string& k = it.key();
+      if (k == "time_s" || (k.size() > 7 && k.compare(k.size() - 7, 7, "_time_s") == 0)) {
+        it = j.erase(it);
+      } else {
+        *it = untimed(*it);
+        ++it;
+      }
+    }
+  } else if (j.is_array()) {
+    for (auto& e : j) e = untimed(e);
+  }
+  return j;
 }
 
 }  // namespace
@@ -60,7 +81,18 @@ TEST_CASE("experiment run all --quick: structure and physics sanity, baseline ch
     const std::string html = text.str();
     CHECK(html.find("data:image/png;base64,iVBORw0KGgo") != std::string::npos);  // PNG magic
     CHECK(html.find("src=\"http") == std::string::npos);  // self-contained: nothing loaded
-    CHECK(html.find("href=") == std::string::npos);
+    // The only links are the figures' own files (SVG, CSV, HDF5), relative and present.
+    const std::regex href("href=\"([^\"]*)\"");
+    int links = 0;
+    for (auto it = std::sregex_iterator(html.begin(), html.end(), href); it != std::sregex_iterator();
+         ++it, ++links) {
+      const std::string target = (*it)[1];
+      INFO(target);
+      CHECK(target.find(':') == std::string::npos);
+      CHECK(target.front() != '/');
+      CHECK(fs::exists(out / "report" / target));
+    }
+    CHECK(links >= 3 * 5 * 2);  // ≥ 5 plots per experiment, SVG and CSV each
     CHECK(html.find("Experiment III") != std::string::npos);
   }
 
@@ -112,6 +144,54 @@ TEST_CASE("experiment run all --quick: structure and physics sanity, baseline ch
   CHECK(deviations.empty());
   CHECK_NOTHROW(runCli({"check", "--baseline", kBaseline, "--run", summary_path.string(),
                            "--rtol", "5e-3"}));
+
+  // --quick keeps the physics regime (same passes and calibration poses, coarser grid and step
+  // only): every areal reduction vs BC has the sign it has at default fidelity. (The one
+  // profile's cross-section reductions of Exp III are not robust to the grid: +14.0 / +1.8 %
+  // default, -4.5 / -3.1 % quick, measured 2026-12-17.)
+  const nlohmann::json full = readJson(kDefaultBaseline);
+  REQUIRE(full["fidelity"] == "default");
+  for (std::size_t e = 0; e < 3; ++e) {
+    const auto& quick_groups = s["experiments"][e]["groups"];
+    const auto& full_groups = full["experiments"][e]["groups"];
+    REQUIRE(quick_groups.size() == full_groups.size());
+    for (std::size_t g = 1; g < quick_groups.size(); ++g) {
+      for (const char* key : {"final_pv", "final_rms"}) {
+        const double q = quick_groups[g]["reduction_vs_bc"][key].get<double>();
+        const double d = full_groups[g]["reduction_vs_bc"][key].get<double>();
+        INFO("Experiment " << ids[e] << " " << groups[e][g] << " " << key << ": --quick " << q
+                           << ", default " << d);
+        CHECK((q > 0) == (d > 0));
+      }
+    }
+  }
+  fs::remove_all(out);
+}
+
+TEST_CASE("experiment run --realisations 1 is the plain run bit for bit") {
+  const fs::path out = fs::temp_directory_path() / "smoothsim_realisations_1_test";
+  fs::remove_all(out);
+  const std::vector<std::string> args{"experiment", "run", "III", "--quick", "--quiet",
+                                      "--configs", kConfigs, "--out"};
+  std::vector<std::string> plain = args, one = args;
+  plain.push_back((out / "plain").string());
+  one.insert(one.end(), {(out / "one").string(), "--realisations", "1"});
+  runCli(plain);
+  runCli(one);
+  nlohmann::json p = readJson(out / "plain" / "summary.json");
+  nlohmann::json r = readJson(out / "one" / "summary.json");
+  REQUIRE(r["experiments"][0].contains("realisations"));
+  const nlohmann::json block = r["experiments"][0]["realisations"];
+  r["experiments"][0].erase("realisations");
+  CHECK(untimed(r) == untimed(p));  // every number of the plain run, exactly
+  CHECK(block["n"] == 1);
+  const auto& cilm = block["groups"][1];
+  const double plain_rms = p["experiments"][0]["groups"][1]["final_rms_nm"].get<double>();
+  CHECK(cilm["final_rms_nm_mean"].get<double>() == plain_rms);
+  CHECK(cilm["final_rms_nm_std"].get<double>() == 0.0);
+  CHECK(cilm["final_rms_nm_ci95_low"].get<double>() == plain_rms);
+  CHECK(cilm["final_rms_reduction_vs_bc_mean"].get<double>() ==
+        p["experiments"][0]["groups"][1]["reduction_vs_bc"]["final_rms"].get<double>());
   fs::remove_all(out);
 }
 

@@ -218,7 +218,7 @@ int main(int argc, char** argv) {
   std::ofstream(s.sweep) << "[sweep]\nbase = \"" << s.configs << "/exp3.toml\"\n"
                          << "[grid]\n\"tool.pad_diameter_mm\" = [24, 30]\n"
                          << "\"group.CILM.method\" = [\"CILM\", \"LM\"]\n"
-                         << "\"quick.calibration_poses\" = [40]\n";
+                         << "\"calibration.poses\" = [40]\n";
   int rc = 2;
   if (mode == "mpi_equals_one_process") rc = mpiEqualsOneProcess(s);
   else if (mode == "kill_and_resume") rc = killAndResume(s);

@@ -100,14 +100,35 @@ TEST_CASE("fit: the result is written into the config, comments kept, [fit] repl
   const ExperimentConfig c = loadExperimentConfig(file.string());
   CHECK(c.removal.options.process.preston_m2_per_N == Approx(7.25e-13).epsilon(1e-12));
   CHECK(c.removal.options.tool.nominal_compression_m == Approx(3.5e-3).epsilon(1e-12));
-  CHECK(c.fit.at("date") == "2026-12-15");
-  CHECK(c.fit.count("achieved_final_rms_nm") == 1);
-  // One [fit] table, the key lines marked with the latest date and keeping their comments.
-  std::size_t tables = 0;
-  for (std::size_t p = twice.find("\n[fit]"); p != std::string::npos; p = twice.find("\n[fit]", p + 1)) {
-    ++tables;
-  }
-  CHECK(tables == 1);
+  CHECK(c.fit.at("nominal.date") == "2026-12-15");
+  CHECK(c.fit.count("nominal.achieved_final_rms_nm") == 1);
+  // One [fit.nominal] table (the legacy [fit] replaced), the key lines marked with the latest
+  // date and keeping their comments.
+  auto tables = [](const std::string& text, const std::string& header) {
+    std::size_t n = 0;
+    for (std::size_t p = text.find(header); p != std::string::npos; p = text.find(header, p + 1)) ++n;
+    return n;
+  };
+  CHECK(tables(twice, "\n[fit.nominal]") == 1);
+  CHECK(tables(twice, "\n[fit]") == 0);
+  CHECK(c.removal_fitted.empty());  // the nominal fit is the config's own: its key lines
+
+  // A touch-off fit goes into [fit.touch_off] only; a run under touch_off uses its values.
+  FitResult touch = fit;
+  touch.height_reference = smoothsim::toolpath::HeightReference::kTouchOff;
+  touch.config_reference = false;
+  touch.values = {2.5e-12, 0.75};
+  const std::string both = configTextWithFit(twice, touch, "2026-12-16", "abc125");
+  CHECK(tables(both, "\n[fit.touch_off]") == 1);
+  CHECK(tables(both, "\n[fit.nominal]") == 1);
+  const ExperimentConfig cb = loadExperimentConfig(parseTomlText(both, file.string()), file.string());
+  CHECK(cb.removal.options.process.preston_m2_per_N == Approx(7.25e-13).epsilon(1e-12));
+  RunOptions under;
+  under.height_reference = smoothsim::toolpath::HeightReference::kTouchOff;
+  const ExperimentConfig touched = effectiveConfig(cb, under);
+  CHECK(touched.removal.options.process.preston_m2_per_N == Approx(2.5e-12).epsilon(1e-12));
+  CHECK(touched.removal.options.tool.nominal_compression_m == Approx(0.75e-3).epsilon(1e-12));
+  CHECK(touched.removal.path.step_m == cb.removal.path.step_m);
   CHECK(twice.find("# FIT 2026-12-15: FIT candidate") != std::string::npos);
   CHECK(twice.find("FIT 2026-12-14") == std::string::npos);
   // Everything else is untouched: the [[group]] entries are still there.

@@ -79,6 +79,27 @@ TEST_CASE("A grid expands to the cartesian product, the first key slowest", "[sw
   CHECK(c.removal.options.tool.pad_diameter_m == Approx(30e-3));
 }
 
+TEST_CASE("A key may be swept under either spelling: path.pitch_mm over a base with [process] pitch_mm",
+          "[sweep]") {
+  Scratch s;
+  const SweepSpec spec = loadSweep(
+      s.write("path.toml", "[sweep]\nbase = \"exp3.toml\"\n[grid]\n\"path.pitch_mm\" = [5]\n"
+                           "\"path.pattern\" = [\"spiral\"]\n"),
+      false);
+  REQUIRE(spec.cases.size() == 1);
+  const auto c = smoothsim::experiments::sweepCaseConfig(spec, spec.cases[0]);
+  CHECK(c.removal.path.pitch_m == 5e-3);
+  CHECK(c.removal.path.pattern == smoothsim::toolpath::PathPattern::kSpiral);
+  // The base's value under its old spelling ([process] pitch_mm = 6) fills the column of a case
+  // that does not set the key.
+  const SweepSpec list = loadSweep(
+      s.write("list.toml", "[sweep]\nbase = \"exp3.toml\"\n[[case]]\n\"path.pitch_mm\" = 5\n"
+                           "[[case]]\n\"tool.spindle_rpm\" = 150\n"),
+      false);
+  REQUIRE(list.cases.size() == 2);
+  CHECK(list.cases[1].values[0] == 6);
+}
+
 TEST_CASE("Case ids and inputs hashes are deterministic and follow the inputs", "[sweep]") {
   Scratch s;
   const std::string path = s.write("grid.toml", kGrid);
@@ -103,11 +124,11 @@ TEST_CASE("Case ids and inputs hashes are deterministic and follow the inputs", 
     buffer << in.rdbuf();
     text = buffer.str();
   }
-  s.write("exp3.toml", text + "\n[quick]\ncalibration_poses = 50\n");
+  s.write("exp3.toml", text + "\n[quick]\nstep_mm = 0.9\n");
   const std::string text_error = errorOf(path);  // [quick] given twice: not TOML any more
   CHECK_THAT(text_error, Catch::Contains("exp3.toml") && Catch::Contains("line"));
   std::string edited = text;
-  edited.replace(edited.find("calibration_poses = 60"), 22, "calibration_poses = 50");
+  edited.replace(edited.find("step_mm = 1.0"), 13, "step_mm = 0.9");
   s.write("exp3.toml", edited);
   const SweepSpec e = loadSweep(path, false);
   CHECK(e.cases[0].id == a.cases[0].id);
@@ -167,10 +188,18 @@ TEST_CASE("Bad sweep files fail with one line naming the file, the key and its l
   check("[grid]\n\"tool.pad_diameter_mm\" = 20\n",
         "key 'grid.tool.pad_diameter_mm' (line 4): expected a non-empty list");
   check("[grid]\n\"group.XX.method\" = [\"LM\"]\n", "no [[group]] named 'XX' (groups: BC, CILM)");
-  check("[grid]\n\"group.CILM.method\" = [\"XYZ\"]\n", "is not none, true-geometry or an identifier");
-  check("[grid]\n\"nosection.key\" = [1]\n", "not a known section");
-  check("[grid]\n\"process.passes\" = [2, 3]\n", "has no effect with --quick", true);
-  check("[grid]\n\"quick.passes\" = [2, 3]\n", "has no effect without --quick");
+  check("[grid]\n\"group.CILM.method\" = [\"XYZ\"]\n",
+        "'XYZ' is not one of none, ILM, IPSO, GA-MSAA, EKF-QIBAS, CILM, LM, true-geometry");
+  check("[grid]\n\"nosection.key\" = [1]\n", "key 'nosection.key' = 1 (line 4): unknown key");
+  check("[grid]\n\"errors.normal_mm\" = [0.1]\n", "unknown key");  // simulate only
+  check("[grid]\n\"path.pattern\" = [\"zigzag\"]\n",
+        "(line 4): 'zigzag' is not one of raster, spiral, pseudo_random");
+  check("[grid]\n\"path.step_mm\" = [0.5]\n", "has no effect with --quick (its [quick] section "
+        "replaces it; sweep quick.step_mm)", true);
+  // A constraint between keys (pitch ≤ pad diameter): the case and its values are named.
+  check("[grid]\n\"path.pitch_mm\" = [40]\n",
+        "case c0000-");
+  check("[grid]\n\"quick.step_mm\" = [0.9, 1.1]\n", "has no effect without --quick");
   check("[grid]\n\"tool.pad_diameter_mm\" = [20]\n[[case]]\n\"tool.pad_diameter_mm\" = 20\n",
         "either [grid] or [[case]]");
   check("", "nothing to sweep");

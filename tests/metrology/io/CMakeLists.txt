@@ -1,9 +1,9 @@
 # metrology/io tests: formats (with the sample_metropro.dat fixture), round trips, malformed
-# files, PNG maps and plots, and `smoothsim measure` end to end. The synthetic .datx is written
-# with the HDF5 C API, PNGs are read back with OpenCV.
+# files, PNG maps and plots, the figure style and files (PNG/SVG/CSV), and `smoothsim measure`
+# end to end. The synthetic .datx is written with the HDF5 C API, PNGs are read back with OpenCV.
 find_package(OpenCV REQUIRED COMPONENTS core imgcodecs imgproc)
 find_package(nlohmann_json 3 REQUIRED)
-set(METROLOGY_IO_TEST_SOURCES surface_io_test.cpp map_plot_test.cpp)
+set(METROLOGY_IO_TEST_SOURCES surface_io_test.cpp map_plot_test.cpp figure_test.cpp)
 if(TARGET smoothsim)
   list(APPEND METROLOGY_IO_TEST_SOURCES measure_cli_test.cpp)
 endif()
@@ -30,11 +30,15 @@ add_executable(disk_full_writer disk_full/disk_full_writer.cpp)
 target_link_libraries(disk_full_writer PRIVATE smoothsim_warnings smoothsim::metrology_io
                       smoothsim::calibration_io smoothsim::kinematics)
 smoothsim_test(NAME disk_full_test SOURCES disk_full/disk_full_test.cpp
-  DEPS smoothsim::metrology_io fmt::fmt)
+  DEPS smoothsim::metrology_io fmt::fmt nlohmann_json::nlohmann_json)
 target_compile_definitions(disk_full_test PRIVATE ENOSPC_SHIM="$<TARGET_FILE:enospc_shim>"
                            DISK_FULL_WRITER="$<TARGET_FILE:disk_full_writer>")
 add_dependencies(disk_full_test enospc_shim disk_full_writer)
+# The commands that write --out, end to end under the same shim.
 if(TARGET smoothsim)
-  target_compile_definitions(disk_full_test PRIVATE SMOOTHSIM_BINARY="$<TARGET_FILE:smoothsim>")
-  add_dependencies(disk_full_test smoothsim)
+  smoothsim_test(NAME cli_disk_full_test SOURCES disk_full/cli_disk_full_test.cpp
+    DEPS smoothsim::metrology_io fmt::fmt nlohmann_json::nlohmann_json)
+  target_compile_definitions(cli_disk_full_test PRIVATE ENOSPC_SHIM="$<TARGET_FILE:enospc_shim>"
+                             SMOOTHSIM_BINARY="$<TARGET_FILE:smoothsim>")
+  add_dependencies(cli_disk_full_test enospc_shim smoothsim)
 endif()

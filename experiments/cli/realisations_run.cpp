@@ -1,0 +1,92 @@
+#include "experiments/cli/realisations_run.hpp"
+
+#include <charconv>
+#include <cstdio>
+#include <stdexcept>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "experiments/io/realisation_store.hpp"
+#include "experiments/io/summary.hpp"
+#include "experiments/lib/realisations.hpp"
+#include "experiments/lib/simulate_config.hpp"
+
+namespace smoothsim::cli {
+using namespace smoothsim::experiments;  // the library this command drives
+
+void addRealisationOptions(CLI::App* cmd, int& realisations, int& threads) {
+  CLI::Option* option = cmd->add_option("--realisations", realisations,
+                  "Run each experiment for N realisations (robot and parts; realisation 0 = the "
+                  "plain run, r >= 1 with seed base + 1000 r) through the sweep runner (--threads, "
+                  "mpirun, resume into the same --out with --force) and report mean, std and 95 % "
+                  "intervals per group and reduction vs BC; 1.." + std::to_string(kMaxRealisations))
+      ->check(CLI::Validator(
+          [](const std::string& text) {
+            int n = 0;
+            const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), n);
+            if (text.empty() || ec != std::errc() || end != text.data() + text.size() || n < 1 ||
+                n > kMaxRealisations) {
+              return fmt::format("must be an integer 1..{}, got {}", kMaxRealisations, text);
+            }
+            return std::string();
+          },
+          "INT in 1.." + std::to_string(kMaxRealisations)));
+  cmd->add_option("--threads", threads,
+                  "With --realisations: worker threads per process (MPI rank), >= 1 (default 1)")
+      ->needs(option);
+}
+
+std::optional<std::vector<ExperimentResult>> runWithRealisations(
+    const RealisationArgs& a, const std::vector<std::string>& files, const RunOptions& run,
+    std::unique_ptr<OutputDirectory>* output, nlohmann::json* summary) {
+  const MpiSession mpi;
+  RealisationPlan plan;
+  plan.run = run;
+  plan.realisations = a.realisations;
+  const auto load = [&] {
+    for (const std::string& f : files) {
+      plan.configs.push_back(loadExperimentConfig(f, a.max_grid_pixels));
+      plan.config_texts.push_back(readConfigText(f));
+      for (int r = 0; r < plan.realisations; ++r) {  // every derived seed fits (fail early)
+        realisationRunOptions(plan, plan.configs.size() - 1, r);
+      }
+    }
+  };
+  SweepRunOptions options;
+  options.threads = a.threads;
+  if (mpi.rank() != 0) {
+    if (!mpi.broadcast(false)) return std::nullopt;  // rank 0 stopped first (it says why)
+    try {
+      load();
+      runRealisations(plan, {}, options, mpi);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "smoothsim: error: rank %d: %s\n", mpi.rank(), e.what());
+      mpi.abort(1);
+    }
+    return std::nullopt;
+  }
+  try {
+    if (a.threads < 1) throw UsageError(fmt::format("--threads {}: expected >= 1", a.threads));
+    load();
+    *output = std::make_unique<OutputDirectory>(a.out_dir, a.force);  // locked for the run
+  } catch (...) {
+    mpi.broadcast(false);  // the other ranks stop too
+    throw;
+  }
+  mpi.broadcast(true);
+  if (!a.quiet) {
+    options.log = [](const std::string& line) { std::fprintf(stderr, "realisations: %s\n", line.c_str()); };
+  }
+  RealisationRun done = runRealisations(plan, realisationStore(plan, a.out_dir), options, mpi);
+  *summary = summaryJson(done.plain, run.quick);
+  const std::vector<nlohmann::json> blocks = realisationStatistics(plan, done.records);
+  for (std::size_t e = 0; e < blocks.size(); ++e) (*summary)["experiments"][e]["realisations"] = blocks[e];
+  if (options.log) {
+    options.log(fmt::format("{} realisations ({} stored ones reused) in {:.1f} s on {} rank(s) x {} thread(s)",
+                            done.records.size(), done.reused, done.wall_s, mpi.size(), a.threads));
+  }
+  return std::move(done.plain);
+}
+
+}  // namespace smoothsim::cli

@@ -1,0 +1,40 @@
+#pragma once
+// `experiment run --realisations N [--threads T]` (experiments/lib/realisations.hpp): the options
+// and the run on threads and MPI ranks, for command_experiment_run.cpp.
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "experiments/cli/cli_util.hpp"
+#include "experiments/lib/pipeline.hpp"
+
+namespace smoothsim::cli {
+
+/// Adds --realisations (an integer 1..kMaxRealisations) and --threads (needs --realisations).
+void addRealisationOptions(CLI::App* cmd, int& realisations, int& threads);
+
+/// What the realisations run takes from the command line.
+struct RealisationArgs {
+  int realisations = 1;  ///< N >= 1
+  int threads = 1;       ///< worker threads per process (rank), >= 1
+  bool quiet = false;    ///< no progress lines
+  bool force = false;    ///< write into an existing --out (and reuse its stored realisations)
+  std::string out_dir;
+  std::uint64_t max_grid_pixels = removal::kDefaultMaxGridPixels;  ///< --max-grid-pixels
+};
+
+/// Every rank loads the configs `files`; rank 0 takes the output directory (`*output`, locked
+/// for the run), runs the plain runs and hands out the other realisations, the others serve it.
+/// Rank 0 returns the plain results (realisation 0 of each experiment) and sets `*summary` to
+/// their summary.json with each experiment's realisations block; other ranks return nullopt.
+std::optional<std::vector<experiments::ExperimentResult>> runWithRealisations(
+    const RealisationArgs& a, const std::vector<std::string>& files,
+    const experiments::RunOptions& run, std::unique_ptr<OutputDirectory>* output,
+    nlohmann::json* summary);
+
+}  // namespace smoothsim::cli
