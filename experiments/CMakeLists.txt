@@ -1,6 +1,6 @@
 # experiments/: the paper's experiments on top of the core, in three layers (ARCHITECTURE.md):
-#   smoothsim_experiments     lib/  configs, the wiring of a group, fit, sweeps (no CLI, no files
-#                                   beyond reading configs)
+#   smoothsim_experiments     lib/  configs, the wiring of a group, fit, sweeps (no CLI; reads its
+#                                   inputs: configs, a measured map, a path file; writes no files)
 #   smoothsim_experiments_io  io/   every file the experiments write: HDF5, JSON, report, figures
 #   smoothsim_cli + smoothsim cli/  one thin command_<name>.cpp per subcommand (CLI11)
 # Each layer links only the one below it and the modules it includes.
@@ -18,9 +18,11 @@ smoothsim_module(NAME experiments
   SOURCES lib/config_keys.cpp lib/config_key_table.cpp lib/simulate_config.cpp lib/pipeline.cpp
           lib/fit.cpp lib/sweep.cpp lib/sweep_runner.cpp lib/utc_now.cpp lib/groups.cpp
           lib/realisations.cpp lib/paper_metrology.cpp lib/parameter_table.cpp lib/budget.cpp
+          lib/start_surface.cpp lib/path_file.cpp lib/part_placement.cpp
   PUBLIC_DEPS smoothsim::kinematics smoothsim::metrology smoothsim::calibration smoothsim::toolpath
               smoothsim::removal tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
-  PRIVATE_DEPS smoothsim::git_revision fmt::fmt MPI::MPI_CXX Threads::Threads)
+  PRIVATE_DEPS smoothsim::metrology_io smoothsim::git_revision fmt::fmt MPI::MPI_CXX
+               Threads::Threads)
 
 smoothsim_module(NAME experiments_io
   SOURCES io/h5_writer.cpp io/summary.cpp io/report.cpp io/report_figure.cpp io/sweep_store.cpp

@@ -66,14 +66,9 @@ void runCommand(const RunArgs& a) {
   std::vector<ExperimentResult> results;
   nlohmann::json summary;
   if (a.realisations > 0) {
-    if (chosen.size() > 1) {
-      throw std::invalid_argument(
-          "--realisations with --height-reference both: run one reference at a time");
-    }
-    if (!chosen.empty()) run.height_reference = chosen.front();
     std::optional<std::vector<ExperimentResult>> plain = runWithRealisations(
         {a.realisations, a.threads, a.quiet, a.force, a.out_dir, a.max_grid_pixels}, files, run,
-        &output, &summary);
+        chosen, &output, &summary);
     if (!plain) return;  // an MPI rank > 0: rank 0 writes
     results = std::move(*plain);
   } else {

@@ -19,14 +19,16 @@
 #include "experiments/cli/cli_util.hpp"
 #include "experiments/cli/commands.hpp"
 #include "experiments/cli/options.hpp"
+#include "experiments/lib/path_file.hpp"
 #include "experiments/lib/simulate_config.hpp"
+#include "experiments/lib/start_surface.hpp"
 #include "experiments/lib/utc_now.hpp"
 #include "common/io/atomic_file.hpp"
 #include "metrology/io/surface_io.hpp"
 #include "metrology/statistics.hpp"
 #include "removal/simulate.hpp"
 #include "smoothsim/git_revision.hpp"
-#include "toolpath/smoothing_path.hpp"
+#include "toolpath/path.hpp"
 
 namespace smoothsim::cli {
 using namespace smoothsim::experiments;  // the library this command drives
@@ -143,8 +145,14 @@ void runSimulate(const SimulateSettings& s) {
   const SimulateConfig c = parseSimulateConfig(s.config, s.max_grid_pixels);
   std::optional<OutputDirectory> output;  // locked for the run
   if (!s.out.empty()) output.emplace(s.out, s.force);
-  const metrology::Surface initial = removal::makeInitialSurface(c.surface);
-  const toolpath::Path path = toolpath::planarPath(c.surface.part_diameter_m, c.path);
+  // [surface] file: the measured map over the whole part; else the synthetic surface.
+  std::optional<StartSurface> measured;
+  if (c.surface_file.measured()) {
+    measured = readStartSurface(c.surface_file, c.surface, c.surface.part_diameter_m);
+  }
+  const metrology::Surface initial =
+      startSurface(c.surface, c.surface.background.seed, measured ? &*measured : nullptr);
+  const toolpath::Path path = runPath(c.path_file, c.path, nullptr, c.surface.part_diameter_m);
   std::vector<toolpath::PathError> errors(path.points.size(), c.errors);
   for (std::size_t i = 0; i < errors.size(); ++i) {
     errors[i].normal_m += c.normal_error_gradient * path.points[i].position_m.x();
@@ -199,7 +207,8 @@ void addSimulateCommand(CLI::App& app) {
   const auto [cmd, settings] = addCommand<SimulateSettings>(
       app, "simulate",
       "Simulate smoothing removal (Preston law, Winkler pad under a semi-rigid plate, spring or "
-      "pneumatic head) on a synthetic initial surface along a planar raster, with constant path "
+      "pneumatic head) on a synthetic initial surface ([surface] file: a measured map) along a "
+      "planar path ([path] pattern, or [path] file: a CSV of dwell points), with constant path "
       "errors. Config sections: [surface] (preset I/II/III + overrides), [tool], [process], "
       "[errors], [engine]; see experiments/configs/simulate_example.toml. Prints a summary "
       "(--json: one JSON object, units in the keys); --out DIR writes initial_surface.h5, "

@@ -39,17 +39,26 @@ void addRealisationOptions(CLI::App* cmd, int& realisations, int& threads) {
 
 std::optional<std::vector<ExperimentResult>> runWithRealisations(
     const RealisationArgs& a, const std::vector<std::string>& files, const RunOptions& run,
+    const std::vector<toolpath::HeightReference>& references,
     std::unique_ptr<OutputDirectory>* output, nlohmann::json* summary) {
   const MpiSession mpi;
   RealisationPlan plan;
   plan.run = run;
+  plan.run.height_reference.reset();  // each plan entry carries its own
   plan.realisations = a.realisations;
   const auto load = [&] {
     for (const std::string& f : files) {
-      plan.configs.push_back(loadExperimentConfig(f, a.max_grid_pixels));
-      plan.config_texts.push_back(readConfigText(f));
-      for (int r = 0; r < plan.realisations; ++r) {  // every derived seed fits (fail early)
-        realisationRunOptions(plan, plan.configs.size() - 1, r);
+      const ExperimentConfig loaded = loadExperimentConfig(f, a.max_grid_pixels);
+      const std::string text = readConfigText(f);
+      for (const toolpath::HeightReference reference :
+           references.empty() ? std::vector{loaded.height_reference} : references) {
+        RunOptions under;
+        under.height_reference = reference;
+        plan.configs.push_back(effectiveConfig(loaded, under));  // its own fitted process
+        plan.config_texts.push_back(text);
+        for (int r = 0; r < plan.realisations; ++r) {  // every derived seed fits (fail early)
+          realisationRunOptions(plan, plan.configs.size() - 1, r);
+        }
       }
     }
   };

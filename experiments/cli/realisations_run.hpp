@@ -30,11 +30,15 @@ struct RealisationArgs {
 
 /// Every rank loads the configs `files`; rank 0 takes the output directory (`*output`, locked
 /// for the run), runs the plain runs and hands out the other realisations, the others serve it.
-/// Rank 0 returns the plain results (realisation 0 of each experiment) and sets `*summary` to
-/// their summary.json with each experiment's realisations block; other ranks return nullopt.
+/// Each experiment runs under each of `references` (empty: its config's own), as its own set of
+/// realisations (`--height-reference both`: nominal, then touch_off per experiment).
+/// Rank 0 returns the plain results (realisation 0 of each experiment and reference) and sets
+/// `*summary` to their summary.json with each one's realisations block; other ranks return
+/// nullopt.
 std::optional<std::vector<experiments::ExperimentResult>> runWithRealisations(
     const RealisationArgs& a, const std::vector<std::string>& files,
-    const experiments::RunOptions& run, std::unique_ptr<OutputDirectory>* output,
-    nlohmann::json* summary);
+    const experiments::RunOptions& run,
+    const std::vector<toolpath::HeightReference>& references,
+    std::unique_ptr<OutputDirectory>* output, nlohmann::json* summary);
 
 }  // namespace smoothsim::cli

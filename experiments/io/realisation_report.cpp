@@ -46,9 +46,10 @@ std::string realisationTable(const json& summary) {
   for (const json& e : summary["experiments"]) {
     if (!e.contains("realisations")) continue;
     const json& r = e["realisations"];
-    s += fmt::format("Experiment {}: {} realisations (base seed {}); mean ± std, 95 % "
+    s += fmt::format("Experiment {} ({}): {} realisations (base seed {}); mean ± std, 95 % "
                      "t-interval of the mean (ci95) and prediction interval (pi95)\n",
-                     textOr(e, "id"), r["n"].get<int>(), r["base_seed"].dump());
+                     textOr(e, "id"), textOr(e, "height_reference"), r["n"].get<int>(),
+                     r["base_seed"].dump());
     for (const json& g : r["groups"]) {
       s += fmt::format("  {:<5} final rms {:.2f} ± {:.2f} nm, final PV {:.1f} ± {:.1f} nm\n",
                        textOr(g, "name"), g["final_rms_nm_mean"].get<double>(),
@@ -67,7 +68,10 @@ RealisationSection realisationSection(const json& e, const std::filesystem::path
   RealisationSection out;
   if (!e.contains("realisations")) return out;
   const json& r = e["realisations"];
-  const std::string id = textOr(e, "id");
+  // The experiment under its height reference ("I", "I_touch_off": experimentLabel).
+  const std::string reference = textOr(e, "height_reference");
+  const std::string id =
+      textOr(e, "id") + (reference.empty() || reference == "nominal" ? "" : "_" + reference);
   out.html = fmt::format(
       "<h3>Realisations: {} robots and parts</h3>\n<p>Base seed {}; {}</p>\n"
       "<table><tr><th>group</th><th>reduction</th><th>mean</th><th>std</th><th>ci95 "

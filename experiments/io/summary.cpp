@@ -7,6 +7,7 @@
 
 #include "experiments/lib/config_keys.hpp"
 #include "experiments/lib/budget.hpp"
+#include "experiments/lib/part_placement.hpp"
 #include "smoothsim/git_revision.hpp"
 
 namespace smoothsim::experiments {
@@ -82,6 +83,33 @@ json summaryJson(const std::vector<ExperimentResult>& results, bool quick) {
     e["settings_used"] = effectiveSettings(c);  // every key, config units (config_keys.hpp)
     e["fit"] = c.fit;
     e["calibration_bc_test_rmse_mm"] = r.calibration_bc_rmse_m * 1e3;
+    {
+      const Eigen::Vector3d t = r.placement.base_T_part.translation() * 1e3;
+      const Eigen::Vector3d a = partOrientationDeg(r.placement);
+      e["part_placement"] = {{"position_mm", {t.x(), t.y(), t.z()}},
+                             {"orientation_xyz_deg", {a.x(), a.y(), a.z()}}};
+    }
+    e["path_source"] = c.removal.path_file.empty()
+                           ? "pattern " + std::get<std::string>(keyValue(*findConfigKey("path.pattern"), c))
+                           : c.removal.path_file;
+    if (r.start_surface) {
+      const removal::MeasuredSurfaceSummary& m = r.start_surface->measured.summary;
+      json coefficients = json::array();
+      for (const double v : m.removed_coefficients_m) coefficients.push_back(v * 1e9);
+      e["start_surface"] = {
+          {"file", r.start_surface->file},
+          {"format", r.start_surface->format},
+          {"map_px", {m.map_nx, m.map_ny}},
+          {"map_invalid_px", m.map_invalid},
+          {"removed_terms", c.removal.surface_file.remove},
+          {"removed_coefficients_nm", coefficients},
+          {"resample_method", metrology::resampleMethodName(m.method)},
+          {"spacing_ratio", m.spacing_ratio},
+          {"part_px", m.part_pixels},
+          {"clear_aperture_px", m.aperture_pixels},
+          {"filled_px", m.filled_pixels},
+          {"filled_in_clear_aperture_px", m.filled_in_aperture}};
+    }
     json groups = json::array();
     for (const GroupResult& g : r.groups) {
       json j;

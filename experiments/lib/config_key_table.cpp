@@ -149,6 +149,16 @@ ConfigKey custom(std::string section, std::string name, KeyKind kind,
   return k;
 }
 
+/// A string key naming a file (ConfigKey::file_path: relative to the file it is written in).
+ConfigKey filePath(ConfigKey k) {
+  k.file_path = true;
+  return k;
+}
+/// An optional key with a range (optionalNumber's default range holds every finite number).
+ConfigKey within(ConfigKey k, KeyRange range) {
+  k.range = range;
+  return k;
+}
 ConfigKey required(ConfigKey k) {
   k.required = true;
   return k;
@@ -244,6 +254,24 @@ std::vector<ConfigKey> buildConfigKeys() {
                   SMOOTHSIM_KEY_FIELD(touch_off_xy_m.x())),
       number<Exp>("process", "touch_off_y_mm", 1e-3, closed(-2000, 2000),
                   SMOOTHSIM_KEY_FIELD(touch_off_xy_m.y())),
+      // [part]: where the part's frame (vertex, optical axis z) sits in the robot base frame
+      // (toolpath::Placement::base_T_part = Translation(position) · Rz(rz) · Ry(ry) · Rx(rx)):
+      // each component not given keeps the default placement (experiments/lib/part_placement.hpp).
+      within(optionalNumber<Exp>("part", "position_x_mm", SMOOTHSIM_KEY_FIELD(part.position_mm[0])),
+             closed(-10000, 10000)),
+      within(optionalNumber<Exp>("part", "position_y_mm", SMOOTHSIM_KEY_FIELD(part.position_mm[1])),
+             closed(-10000, 10000)),
+      within(optionalNumber<Exp>("part", "position_z_mm", SMOOTHSIM_KEY_FIELD(part.position_mm[2])),
+             closed(-10000, 10000)),
+      within(optionalNumber<Exp>("part", "orientation_rx_deg",
+                                 SMOOTHSIM_KEY_FIELD(part.orientation_deg[0])),
+             closed(-360, 360)),
+      within(optionalNumber<Exp>("part", "orientation_ry_deg",
+                                 SMOOTHSIM_KEY_FIELD(part.orientation_deg[1])),
+             closed(-360, 360)),
+      within(optionalNumber<Exp>("part", "orientation_rz_deg",
+                                 SMOOTHSIM_KEY_FIELD(part.orientation_deg[2])),
+             closed(-360, 360)),
       // [quick]: what --quick puts in place of the keys that name them (replacedByQuick): a coarser
       // grid and dwell step only, the same passes and calibration poses (issue 15 item 5)
       number<Exp>("quick", "spacing_mm", 1.0, closed(0.05, 5), SMOOTHSIM_KEY_FIELD(quick_spacing_mm)),
@@ -268,6 +296,23 @@ std::vector<ConfigKey> buildConfigKeys() {
             c.preset = std::get<std::string>(v);
             c.surface = surfacePreset(c.preset);
           }),
+      // A measured start surface (experiments/lib/start_surface.hpp): the map of `file` replaces
+      // the synthetic surface (ripple and background keys then unused); the other file_ keys say
+      // how it is read and placed on the part (checked by checkSimulateConfig).
+      filePath(text<Sim>("surface", "file", {}, SMOOTHSIM_KEY_FIELD(surface_file.file))),
+      text<Sim>("surface", "file_remove", {}, SMOOTHSIM_KEY_FIELD(surface_file.remove)),
+      text<Sim>("surface", "file_unit_xy", {},
+                SMOOTHSIM_KEY_FIELD(surface_file.unit_xy)),
+      text<Sim>("surface", "file_unit_z", {},
+                SMOOTHSIM_KEY_FIELD(surface_file.unit_z)),
+      number<Sim>("surface", "file_offset_x_mm", 1e-3, closed(-2000, 2000),
+                  SMOOTHSIM_KEY_FIELD(surface_file.offset_m.x())),
+      number<Sim>("surface", "file_offset_y_mm", 1e-3, closed(-2000, 2000),
+                  SMOOTHSIM_KEY_FIELD(surface_file.offset_m.y())),
+      number<Sim>("surface", "file_rotation_deg", kDeg, closed(-360, 360),
+                  SMOOTHSIM_KEY_FIELD(surface_file.rotation_rad)),
+      number<Sim>("surface", "file_max_fill_percent", 1.0, closed(0, 100),
+                  SMOOTHSIM_KEY_FIELD(surface_file.max_fill_percent)),
       number<Sim>("surface", "part_diameter_mm", 1e-3, openClosed(0, 2000),
                   SMOOTHSIM_KEY_FIELD(surface.part_diameter_m)),
       replacedByQuick(number<Sim>("surface", "spacing_mm", 1e-3, openClosed(0, 250),
@@ -350,6 +395,9 @@ std::vector<ConfigKey> buildConfigKeys() {
                          SMOOTHSIM_KEY_FIELD(options.process.preston_m2_per_N)),
              {1e-14, 1e-11, true}),  // stands for the total smoothing time (DESIGN.md §4.4)
       // [path] (toolpath::PathOptions): where the pad goes and how fast
+      // An imported path (experiments/lib/path_file.hpp): the dwell points of a CSV file replace
+      // the pattern's (pattern, pitch, step, overrun, rotation and shift then unused).
+      filePath(text<Sim>("path", "file", {}, SMOOTHSIM_KEY_FIELD(path_file))),
       enumeration<Sim>("path", "pattern",
                        std::vector<std::pair<std::string, toolpath::PathPattern>>{
                            {"raster", toolpath::PathPattern::kRaster},

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <set>
 #include <stdexcept>
 #include <utility>
@@ -21,7 +22,7 @@ std::string listed(const std::vector<std::string>& names) {
 /// The sections of each file, in the order messages list them.
 const std::vector<std::string> kSimulateSections{"surface", "tool", "process", "path", "errors", "engine"};
 const std::vector<std::string> kExperimentSections{
-    "experiment", "calibration", "metrology", "quick", "group", "fit",
+    "experiment", "calibration", "part", "metrology", "quick", "group", "fit",
     "surface",    "tool",        "process",   "path",  "engine"};
 
 std::string where(const std::string& file, const std::string& key, const toml::node& node) {
@@ -136,6 +137,15 @@ void applyGroups(const toml::table& root, const std::string& file, ExperimentCon
   }
 }
 
+/// `file` relative to the directory of the file `node` was read from (unchanged if absolute, or
+/// if the node has no source file).
+std::string resolvedFilePath(const std::string& file, const toml::node& node) {
+  const std::filesystem::path p(file);
+  const auto& source = node.source().path;
+  if (p.is_absolute() || !source) return file;
+  return (std::filesystem::path(*source).parent_path() / p).lexically_normal().string();
+}
+
 }  // namespace
 
 bool KeyRange::contains(double v) const {
@@ -211,6 +221,7 @@ KeyValue checkedKeyValue(const ConfigKey& key, const toml::node& node, const std
           std::find(key.choices.begin(), key.choices.end(), v) == key.choices.end()) {
         fail(fmt::format("'{}' is not one of {}", v, listed(key.choices)));
       }
+      if (key.file_path && !v.empty()) return resolvedFilePath(v, node);
       return v;
     }
   }
@@ -243,9 +254,14 @@ KeyValue keyDefault(const ConfigKey& key) {
   return std::visit(
       [](const auto& access) -> KeyValue {
         using A = std::remove_cvref_t<decltype(access)>;
-        if constexpr (std::is_same_v<A, KeyAccess<SimulateConfig>>) return access.get(SimulateConfig{});
-        else if constexpr (std::is_same_v<A, KeyAccess<ExperimentConfig>>) return access.get(ExperimentConfig{});
-        else return access.get(GroupConfig{});
+        // Static defaults, not temporaries (GCC 12 -O3 misreads a temporary's strings as
+        // maybe-uninitialized).
+        static const SimulateConfig kSimulate;
+        static const ExperimentConfig kExperiment;
+        static const GroupConfig kGroup;
+        if constexpr (std::is_same_v<A, KeyAccess<SimulateConfig>>) return access.get(kSimulate);
+        else if constexpr (std::is_same_v<A, KeyAccess<ExperimentConfig>>) return access.get(kExperiment);
+        else return access.get(kGroup);
       },
       key.access);
 }

@@ -79,6 +79,10 @@ struct ConfigKey {
   /// then has no effect with --quick.
   std::string quick_key;
   std::optional<FitBox> fit;  ///< `experiment fit` may fit it in this box
+  /// A string key naming a file: a relative path is taken relative to the directory of the file
+  /// the key is written in (a sweep's override: the sweep file; else the config), so a config
+  /// runs the same from any working directory.
+  bool file_path = false;
   /// The struct the field lives in: SimulateConfig (the removal sections, also an experiment
   /// config's `removal`), ExperimentConfig, or one GroupConfig.
   std::variant<KeyAccess<SimulateConfig>, KeyAccess<ExperimentConfig>, KeyAccess<GroupConfig>> access;

@@ -23,8 +23,10 @@
 #include "experiments/lib/budget.hpp"
 #include "experiments/lib/groups.hpp"
 #include "experiments/lib/paper_metrology.hpp"
+#include "experiments/lib/path_file.hpp"
 #include "removal/initial_surface.hpp"
 #include "toolpath/placement.hpp"
+#include "toolpath/reachability.hpp"
 #include "toolpath/smoothing_path.hpp"
 
 namespace smoothsim::experiments {
@@ -110,12 +112,16 @@ ExperimentConfig loadExperimentConfig(const toml::table& root, const std::string
     throw std::invalid_argument(path + ": the first [[group]] must be BC (method = \"none\")");
   }
   c.removal.surface.max_grid_pixels = max_grid_pixels;
+  applyPathFilePasses(c.removal, path);
   checkSimulateConfig(c.removal, path);
   const double part_d = c.removal.surface.part_diameter_m;
   if (std::abs(part_d - c.asphere.aperture_diameter_m) > 1e-9) {
     throw std::invalid_argument(fmt::format(
         "{}: surface.part_diameter_mm = {} differs from the asphere's aperture {} mm", path,
         part_d * 1e3, c.asphere.aperture_diameter_m * 1e3));
+  }
+  if (!c.removal.path_file.empty()) {  // every row checked now, not after the calibration
+    (void)runPath(c.removal.path_file, c.removal.path, &c.asphere, part_d);
   }
   // The touch-off point lies on the part.
   const double radius_m = 0.5 * c.asphere.aperture_diameter_m;
@@ -218,9 +224,9 @@ std::shared_ptr<const calibration::IdentificationProblem> buildProblem(
       scenario.trackerStart(), std::move(train), test, calibration::ParameterMask::Paper());
 }
 
-/// The raster path over the asphere from the [process] values.
+/// The path over the asphere: [path]'s pattern, or [path] file's dwell points.
 toolpath::Path buildPath(const ExperimentConfig& c) {
-  return toolpath::smoothingPath(c.asphere, c.removal.path);
+  return runPath(c.removal.path_file, c.removal.path, &c.asphere, c.removal.surface.part_diameter_m);
 }
 
 }  // namespace
@@ -250,7 +256,7 @@ ExperimentSetup prepareExperiment(const ExperimentConfig& input, const RunOption
                          c.calibration_poses));
   }
   // The true robot and one protocol case of tracker measurements.
-  const toolpath::Placement placement;
+  const toolpath::Placement placement = partPlacement(c.part);
   calibration::PaperScenario scenario = buildScenario(c, placement);
   std::shared_ptr<const calibration::IdentificationProblem> problem = buildProblem(c, scenario);
   const double bc_rmse = problem->testRmse(Eigen::VectorXd::Zero(problem->numParameters()));
@@ -261,14 +267,36 @@ ExperimentSetup prepareExperiment(const ExperimentConfig& input, const RunOption
   truth.geometric =
       toolpath::mountTool(scenario.truth.geometric, scenario.flange_T_smr, placement.flange_T_tool);
   toolpath::Path path = buildPath(c);
+  // Every dwell point within reach before anything is identified or removed.
+  if (const auto u = toolpath::firstUnreachable(path, placement, controller)) {
+    throw std::invalid_argument(fmt::format("{}: the part at [part] {} is out of reach: {}", c.path,
+                                            describePlacement(placement),
+                                            toolpath::describeUnreachable(*u)));
+  }
+  // The measured start surface, once for every group.
+  std::optional<StartSurface> start_surface;
+  if (c.removal.surface_file.measured()) {
+    start_surface = readStartSurface(c.removal.surface_file, c.removal.surface,
+                                     c.aperture_fraction * c.removal.surface.part_diameter_m);
+    if (progress) {
+      const removal::MeasuredSurfaceSummary& m = start_surface->measured.summary;
+      progress(fmt::format(
+          "Experiment {}: start surface {} ({}, {} x {} px, {} invalid), resampled {} (ratio "
+          "{:.2f}), {} part pixels filled ({} in the clear aperture)",
+          c.id, start_surface->file, start_surface->format, m.map_nx, m.map_ny, m.map_invalid,
+          metrology::resampleMethodName(m.method), m.spacing_ratio, m.filled_pixels,
+          m.filled_in_aperture));
+    }
+  }
   // The paper's metrology; the PSD of the band-passed surface, no window (the report's Figs 13/16/19).
   metrology::EvaluateOptions evaluation =
       paperMetrology(std::array<double, 2>{c.band_min_mm, c.band_max_mm},
                      metrology::ApertureSpec::fraction(c.aperture_fraction),
                      metrology::PsdSource::kEvaluated, metrology::PsdOptions{});
-  return ExperimentSetup{std::move(c),          std::move(scenario), std::move(problem), bc_rmse,
-                         placement,             std::move(controller), std::move(truth),
-                         std::move(path),       std::move(evaluation)};
+  return ExperimentSetup{std::move(c),          std::move(scenario),   std::move(problem),
+                         bc_rmse,               placement,             std::move(controller),
+                         std::move(truth),      std::move(path),       std::move(evaluation),
+                         std::move(start_surface)};
 }
 
 GroupResult executeGroup(const ExperimentSetup& s, std::size_t index, const ProgressFn& progress) {
@@ -332,9 +360,8 @@ void smoothGroup(const ExperimentSetup& s, const removal::SimulationOptions& opt
                  GroupResult* g, const ProgressFn& progress) {
   const ExperimentConfig& c = s.config;
   const std::string tag = fmt::format("Experiment {} group {}", c.id, g->config.name);
-  removal::InitialSurfaceSpec spec = c.removal.surface;
-  spec.background.seed = g->config.surface_seed;
-  g->initial = removal::makeInitialSurface(spec);
+  g->initial = startSurface(c.removal.surface, g->config.surface_seed,
+                            s.start_surface ? &*s.start_surface : nullptr);
   const int passes = c.removal.path.passes;
   const removal::SimulationResult r = removal::simulate(
       options, g->initial, s.path, g->errors,
@@ -382,6 +409,8 @@ std::vector<ExperimentResult> runExperimentUnder(
     out[k].config = effectiveConfig(input, under);  // its own fitted process, if stored
     out[k].scenario_seed = setup.config.scenario_seed;
     out[k].calibration_bc_rmse_m = setup.calibration_bc_rmse_m;
+    out[k].start_surface = setup.start_surface;
+    out[k].placement = setup.placement;
   }
   for (std::size_t gi = 0; gi < setup.config.groups.size(); ++gi) {
     const auto tg = Clock::now();

@@ -61,16 +61,17 @@ RunOptions realisationRunOptions(const RealisationPlan& plan, std::size_t experi
 }
 
 std::string realisationCaseId(const RealisationPlan& plan, std::size_t index) {
-  return fmt::format("exp{}-r{:03d}", plan.configs.at(experimentOf(plan, index)).id,
+  return fmt::format("exp{}-r{:03d}", experimentLabel(plan.configs.at(experimentOf(plan, index))),
                      realisationOf(plan, index));
 }
 
 std::string realisationInputsHash(const RealisationPlan& plan, std::size_t index) {
   const std::size_t e = experimentOf(plan, index);
   const RunOptions run = realisationRunOptions(plan, e, realisationOf(plan, index));
-  return fnv1a64Hex(fmt::format("smoothsim realisation inputs 1\n{}\nquick={}\nseed={}\n",
-                                plan.config_texts.at(e), run.quick,
-                                run.seed ? fmt::format("{}", *run.seed) : "config"));
+  return fnv1a64Hex(fmt::format(
+      "smoothsim realisation inputs 2\n{}\nquick={}\nseed={}\nheight_reference={}\n",
+      plan.config_texts.at(e), run.quick, run.seed ? fmt::format("{}", *run.seed) : "config",
+      toolpath::heightReferenceName(plan.configs.at(e).height_reference)));
 }
 
 json realisationRecord(const RealisationPlan& plan, std::size_t index,

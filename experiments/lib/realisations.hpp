@@ -37,7 +37,10 @@ constexpr std::uint64_t kRealisationSeedStride = 1000;
 constexpr int kMaxRealisations = 10000;
 
 struct RealisationPlan {
-  std::vector<ExperimentConfig> configs;  ///< as loaded (loadExperimentConfig)
+  /// As loaded (loadExperimentConfig), each under the height reference it runs with (one entry
+  /// per config and reference: `--height-reference both` gives two, effectiveConfig's fitted
+  /// process for each). plan.run.height_reference stays unset.
+  std::vector<ExperimentConfig> configs;
   std::vector<std::string> config_texts;  ///< each config file's text (the inputs hash)
   RunOptions run;                         ///< of the plain run (--quick, --seed)
   int realisations = 1;                   ///< N per experiment, 1..kMaxRealisations
@@ -50,10 +53,11 @@ std::size_t realisationIndex(const RealisationPlan& plan, std::size_t experiment
 /// std::invalid_argument when a derived seed exceeds uint64.
 RunOptions realisationRunOptions(const RealisationPlan& plan, std::size_t experiment, int r);
 
-/// "expI-r003".
+/// "expI-r003" (nominal), "expI_touch_off-r003" (experimentLabel).
 std::string realisationCaseId(const RealisationPlan& plan, std::size_t index);
 
-/// FNV-1a 64 (hex) of what a realisation depends on: the config text, --quick, its seed.
+/// FNV-1a 64 (hex) of what a realisation depends on: the config text, --quick, its seed, the
+/// height reference.
 std::string realisationInputsHash(const RealisationPlan& plan, std::size_t index);
 
 /// The record of one realisation (JSON, the case file's content and what MPI ranks send):

@@ -1,12 +1,14 @@
 #include "experiments/lib/simulate_config.hpp"
 
 #include <cstdio>
+#include <filesystem>
 #include <stdexcept>
 
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
 #include "experiments/lib/config_keys.hpp"
+#include "experiments/lib/path_file.hpp"
 #include "toolpath/smoothing_path.hpp"
 
 namespace smoothsim::experiments {
@@ -52,8 +54,32 @@ SimulateConfig parseSimulateConfig(const toml::table& root, const std::string& p
   SimulateConfig config;
   parseConfigKeys(root, path, config);
   config.surface.max_grid_pixels = max_grid_pixels;  // after the preset, which replaces surface
+  applyPathFilePasses(config, path);
   checkSimulateConfig(config, path);
+  if (!config.path_file.empty()) {  // every row checked now, not after the set-up
+    (void)runPath(config.path_file, config.path, nullptr, config.surface.part_diameter_m);
+  }
   return config;
+}
+
+void applyPathFilePasses(SimulateConfig& c, const std::string& source) {
+  if (c.path_file.empty()) return;
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(c.path_file, ec)) {
+    const auto line = c.key_lines.find("path.file");
+    throw std::invalid_argument(fmt::format(
+        "{}: key 'path.file'{}: '{}' is not a readable file", source,
+        line == c.key_lines.end() ? "" : fmt::format(" (line {})", line->second), c.path_file));
+  }
+  const PathFile file = readPathFile(c.path_file);
+  if (!file.has_pass) return;
+  if (const auto line = c.key_lines.find("path.passes"); line != c.key_lines.end()) {
+    throw std::invalid_argument(fmt::format(
+        "{}: key 'path.passes' (line {}): the path file {} numbers its own passes (column "
+        "'pass'): give one of them",
+        source, line->second, c.path_file));
+  }
+  c.path.passes = file.passes;
 }
 
 void checkSimulateConfig(const SimulateConfig& c, const std::string& path) {
@@ -69,11 +95,21 @@ void checkSimulateConfig(const SimulateConfig& c, const std::string& path) {
   }
   // What only the pattern over the part can tell (a pseudo-random node grid too coarse for it):
   // build the planar path once (milliseconds).
-  try {
-    (void)toolpath::planarPath(c.surface.part_diameter_m, c.path);
-  } catch (const std::invalid_argument& e) {
-    throwCrossKeyError(path, {"path", "surface"}, c.key_lines, e.what());
+  if (c.path_file.empty()) {
+    try {
+      (void)toolpath::planarPath(c.surface.part_diameter_m, c.path);
+    } catch (const std::invalid_argument& e) {
+      throwCrossKeyError(path, {"path", "surface"}, c.key_lines, e.what());
+    }
   }
+  if (const std::string why = checkSurfaceFileSpec(c.surface_file); !why.empty()) {
+    const auto line = c.key_lines.find("surface.file");
+    throw std::invalid_argument(fmt::format(
+        "{}{}: {}", path,
+        line == c.key_lines.end() ? "" : fmt::format(" ([surface] file at line {})", line->second),
+        why));
+  }
+
 }
 
 }  // namespace smoothsim::experiments

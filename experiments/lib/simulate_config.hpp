@@ -12,6 +12,7 @@
 
 #include <toml++/toml.h>
 
+#include "experiments/lib/start_surface.hpp"
 #include "removal/initial_surface.hpp"
 #include "removal/simulate.hpp"
 #include "toolpath/path.hpp"
@@ -22,9 +23,15 @@ namespace smoothsim::experiments {
 struct SimulateConfig {
   std::string preset = "I";               ///< [surface] preset the surface keys start from
   removal::InitialSurfaceSpec surface = removal::InitialSurfaceSpec::ExperimentI();
+  /// [surface] file and its file_ keys: a measured start surface on the grid of `surface`
+  /// (its part diameter and spacing; ripple and background unused). Empty file: synthetic.
+  SurfaceFileSpec surface_file;
   removal::SimulationOptions options;
   toolpath::PathOptions path;             ///< [path] pattern, pitch, feed, passes (planar or over
                                           ///< the asphere); old spellings in [process] accepted
+  /// [path] file: dwell points from a CSV file (experiments/lib/path_file.hpp) instead of the
+  /// pattern; "" = the pattern. A file that numbers its passes sets path.passes.
+  std::string path_file;
   toolpath::PathError errors;             ///< [errors] applied at every dwell point
   double normal_error_gradient = 0.0;     ///< [errors] de_n/dx [m/m]
   /// Every key read: "section.key" (the registry's spelling; "group[i].key") → line in the file.
@@ -38,6 +45,11 @@ toml::table readTomlFile(const std::string& path);
 /// parse of a text that `source` names (std::runtime_error with the line).
 std::string readConfigText(const std::string& path);
 toml::table parseTomlText(const std::string& text, const std::string& source);
+
+/// With [path] file: reads the file's pass count into config.path.passes if the file numbers its
+/// passes (then [path] passes must not be given: std::invalid_argument naming both). Called by
+/// the parsers before checkSimulateConfig.
+void applyPathFilePasses(SimulateConfig& config, const std::string& source);
 
 /// Parses and validates the file. Throws std::runtime_error if it cannot be read or is not TOML
 /// (with the line), std::invalid_argument for unknown keys / bad values (with key and line).

@@ -4,4 +4,5 @@
 smoothsim_test(NAME toolpath_test
   SOURCES asphere_test.cpp raster_test.cpp path_pattern_test.cpp execution_test.cpp
           calibrated_compensation_test.cpp touch_off_test.cpp reachability_test.cpp
+          imported_path_test.cpp
   DEPS smoothsim::toolpath smoothsim::calibration)

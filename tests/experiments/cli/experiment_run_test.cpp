@@ -195,6 +195,28 @@ TEST_CASE("experiment run --realisations 1 is the plain run bit for bit") {
   fs::remove_all(out);
 }
 
+TEST_CASE("experiment run --realisations 1 --height-reference both is the plain `both` run") {
+  const fs::path out = fs::temp_directory_path() / "smoothsim_realisations_both_test";
+  fs::remove_all(out);
+  const std::vector<std::string> args{"experiment", "run", "III", "--quick", "--quiet",
+                                      "--height-reference", "both", "--configs", kConfigs, "--out"};
+  std::vector<std::string> plain = args, one = args;
+  plain.push_back((out / "plain").string());
+  one.insert(one.end(), {(out / "one").string(), "--realisations", "1"});
+  runCli(plain);
+  runCli(one);
+  nlohmann::json p = readJson(out / "plain" / "summary.json");
+  nlohmann::json r = readJson(out / "one" / "summary.json");
+  REQUIRE(r["experiments"].size() == 2);
+  for (std::size_t e = 0; e < 2; ++e) {
+    REQUIRE(r["experiments"][e].contains("realisations"));
+    r["experiments"][e].erase("realisations");
+  }
+  CHECK(r["experiments"][1]["height_reference"] == "touch_off");
+  CHECK(untimed(r) == untimed(p));  // each reference's numbers of the plain run, exactly
+  fs::remove_all(out);
+}
+
 TEST_CASE("check fails and lists a moved metric; a missing group is reported") {
   nlohmann::json base = {{"experiments",
                           {{{"id", "I"},
