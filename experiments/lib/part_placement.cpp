@@ -41,7 +41,8 @@ toolpath::Placement partPlacement(const PartKeys& keys, const toolpath::Placemen
 }
 
 Eigen::Vector3d partOrientationDeg(const toolpath::Placement& placement) {
-  return xyzAngles(placement.base_T_part.linear()) / kDeg;
+  // + 0: the angles of the identity print as 0, not -0.
+  return xyzAngles(placement.base_T_part.linear()) / kDeg + Eigen::Vector3d::Zero();
 }
 
 std::string describePlacement(const toolpath::Placement& placement) {

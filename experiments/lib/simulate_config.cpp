@@ -102,12 +102,11 @@ void checkSimulateConfig(const SimulateConfig& c, const std::string& path) {
       throwCrossKeyError(path, {"path", "surface"}, c.key_lines, e.what());
     }
   }
-  if (const std::string why = checkSurfaceFileSpec(c.surface_file); !why.empty()) {
-    const auto line = c.key_lines.find("surface.file");
+  if (const auto problem = checkSurfaceFileSpec(c.surface_file)) {
+    const auto line = c.key_lines.find(problem->key);
     throw std::invalid_argument(fmt::format(
-        "{}{}: {}", path,
-        line == c.key_lines.end() ? "" : fmt::format(" ([surface] file at line {})", line->second),
-        why));
+        "{}: key '{}'{}: {}", path, problem->key,
+        line == c.key_lines.end() ? "" : fmt::format(" (line {})", line->second), problem->why));
   }
 
 }

@@ -27,21 +27,30 @@ removal::MeasuredSurfaceOptions measuredSurfaceOptions(const SurfaceFileSpec& sp
   return o;
 }
 
-std::string checkSurfaceFileSpec(const SurfaceFileSpec& spec) {
-  if (!spec.measured()) return "";
-  try {
-    (void)metrology::fringeTermsByName(spec.remove);
-    if (!spec.unit_xy.empty()) (void)mio::parseLengthUnit(spec.unit_xy, "key 'surface.file_unit_xy'");
-    if (!spec.unit_z.empty()) (void)mio::parseLengthUnit(spec.unit_z, "key 'surface.file_unit_z'");
-    (void)mio::formatFromExtension(spec.file);
-  } catch (const std::invalid_argument& e) {
-    return e.what();
+std::optional<KeyProblem> checkSurfaceFileSpec(const SurfaceFileSpec& spec) {
+  if (!spec.measured()) return std::nullopt;
+  const auto check = [](const std::string& key, const auto& parse) -> std::optional<KeyProblem> {
+    try {
+      parse();
+    } catch (const std::invalid_argument& e) {
+      return KeyProblem{key, e.what()};
+    }
+    return std::nullopt;
+  };
+  for (const auto& problem :
+       {check("surface.file_remove", [&] { (void)metrology::fringeTermsByName(spec.remove); }),
+        check("surface.file_unit_xy",
+              [&] { if (!spec.unit_xy.empty()) (void)mio::parseLengthUnit(spec.unit_xy, "unit"); }),
+        check("surface.file_unit_z",
+              [&] { if (!spec.unit_z.empty()) (void)mio::parseLengthUnit(spec.unit_z, "unit"); }),
+        check("surface.file", [&] { (void)mio::formatFromExtension(spec.file); })}) {
+    if (problem) return problem;
   }
   std::error_code ec;
   if (!std::filesystem::is_regular_file(spec.file, ec)) {
-    return fmt::format("key 'surface.file': '{}' is not a readable file", spec.file);
+    return KeyProblem{"surface.file", fmt::format("'{}' is not a readable file", spec.file)};
   }
-  return "";
+  return std::nullopt;
 }
 
 StartSurface readStartSurface(const SurfaceFileSpec& spec, const removal::InitialSurfaceSpec& grid,

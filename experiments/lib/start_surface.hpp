@@ -37,9 +37,15 @@ struct SurfaceFileSpec {
 removal::MeasuredSurfaceOptions measuredSurfaceOptions(const SurfaceFileSpec& spec,
                                                        double clear_aperture_diameter_m);
 
+/// What is wrong with one key.
+struct KeyProblem {
+  std::string key;  ///< "surface.file_remove"
+  std::string why;
+};
+
 /// Checks the file_ keys that the registry cannot (the terms, the units, the file exists and is a
-/// surface format by its extension): "" if fine, else why (naming the key).
-std::string checkSurfaceFileSpec(const SurfaceFileSpec& spec);
+/// surface format by its extension): nullopt if fine.
+std::optional<KeyProblem> checkSurfaceFileSpec(const SurfaceFileSpec& spec);
 
 /// A read and placed map with where it came from.
 struct StartSurface {
