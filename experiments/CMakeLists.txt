@@ -24,6 +24,7 @@ smoothsim_module(NAME experiments
 
 smoothsim_module(NAME experiments_io
   SOURCES io/h5_writer.cpp io/summary.cpp io/report.cpp io/report_figure.cpp io/sweep_store.cpp
+          io/sweep_report.cpp
           io/toolpath_h5.cpp io/toolpath_figures.cpp io/toolpath_summary.cpp
           io/calibration_output.cpp
           io/realisation_store.cpp io/realisation_report.cpp io/measure_output.cpp

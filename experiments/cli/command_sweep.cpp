@@ -17,6 +17,7 @@
 #include "experiments/cli/cli_util.hpp"
 #include "experiments/cli/commands.hpp"
 #include "experiments/cli/options.hpp"
+#include "experiments/io/sweep_report.hpp"
 #include "experiments/io/sweep_store.hpp"
 #include "experiments/lib/sweep.hpp"
 #include "experiments/lib/sweep_runner.hpp"
@@ -78,11 +79,14 @@ std::vector<std::size_t> casesToRun(const SweepSpec& spec, const fs::path& dir,
   return todo;
 }
 
-/// Writes results.csv / results.h5 from the case files and prints where (or the JSON rows).
+/// Writes results.csv / results.h5 and report/index.html from the case files (rank 0, from the
+/// stored records only: a resumed or MPI sweep writes the same) and prints where (or the JSON
+/// rows).
 void assembleAndReport(const SweepSpec& spec, const fs::path& dir, const SweepArgs& a,
                        const std::string& what) {
   const SweepTable table = assembleSweepTable(spec, dir);
   const std::vector<fs::path> files = writeSweepTable(spec, table, dir);
+  const fs::path page = writeSweepReport(spec, table, dir);
   if (a.json) {
     nlohmann::json rows = nlohmann::json::array();
     for (const auto& row : table.rows) {
@@ -93,8 +97,9 @@ void assembleAndReport(const SweepSpec& spec, const fs::path& dir, const SweepAr
     printJson(rows);
     return;
   }
-  std::printf("%s: %zu cases x %zu groups -> %s, %s\n", what.c_str(), spec.cases.size(),
-              spec.groups.size(), files[0].string().c_str(), files[1].string().c_str());
+  std::printf("%s: %zu cases x %zu groups -> %s, %s, %s\n", what.c_str(), spec.cases.size(),
+              spec.groups.size(), files[0].string().c_str(), files[1].string().c_str(),
+              page.string().c_str());
 }
 
 void sweepCommand(const SweepArgs& a) {
@@ -183,7 +188,8 @@ void addSweepCommand(CLI::App& app) {
   const auto [cmd, args] = addCommand<SweepArgs>(
       app, "sweep",
       "Parameter sweep over any keys of an experiment config (grid or list of cases) on threads "
-      "and MPI ranks; one result file per case, resumable; table DIR/results.csv + .h5",
+      "and MPI ranks; one result file per case, resumable; table DIR/results.csv + .h5, "
+      "report DIR/report/index.html",
       sweepCommand);
   cmd->footer(
       "Runs on --threads N in one process, or under mpirun -np N (rank 0 hands out the cases\n"
@@ -191,7 +197,10 @@ void addSweepCommand(CLI::App& app) {
       "written to DIR/cases/<case-id>.json as it finishes (temporary name, fsync, rename); a\n"
       "rerun skips finished cases (resume after a crash or a cancelled job). At the end the table\n"
       "DIR/results.csv and DIR/results.h5 (one row per case and group: PV/rms initial and final\n"
-      "[nm], reduction vs BC, e_n rms [mm], time_s) is assembled from the case files.\n\n"
+      "[nm], reduction vs BC, e_n rms [mm], time_s) is assembled from the case files, and\n"
+      "DIR/report/index.html from it: final PV/rms per group against each swept key, a heat\n"
+      "map of each group's final rms for two keys, the best case of each group (lowest final\n"
+      "rms) marked, the table of all cases, the inputs.\n\n"
       "Sweep file (TOML; example experiments/configs/sweep_example.toml):\n"
       "  [sweep]\n"
       "  base = \"exp3.toml\"          # experiment config, relative to the sweep file\n"
@@ -217,7 +226,7 @@ void addSweepCommand(CLI::App& app) {
       "naming the first's process; shards share DIR (each writes only its own case files).\n"
       "With --force, temporaries a killed sweep left in DIR are removed.");
   cmd->add_option("--config", args->config, "Sweep file (TOML)")->required();
-  cmd->add_option("--out", args->out_dir, "Output directory (cases/, results.csv, results.h5)")
+  cmd->add_option("--out", args->out_dir, "Output directory (cases/, results.csv, results.h5, report/)")
       ->required();
   cmd->add_option("--threads", args->threads,
                   "Worker threads per process (per MPI rank), >= 1 (default 1)");
@@ -229,7 +238,8 @@ void addSweepCommand(CLI::App& app) {
                   "Run only cases with index % n == i (i/n, e.g. a Slurm array task: "
                   "$SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT); no table at the end");
   cmd->add_flag("--assemble", args->assemble,
-                "Only assemble results.csv / results.h5 from the case files (after the shards)");
+                "Only assemble results.csv / results.h5 and report/ from the case files (after the "
+                "shards)");
   addJsonFlag(cmd, args->json);
   addQuietFlag(cmd, args->quiet);
 }

@@ -361,21 +361,7 @@ fs::path writeReport(const std::vector<ExperimentResult>& results, const json& s
   }
   h << "</table><p>One protocol case per experiment (150 poses, 80/20) of the paper_tx200 "
        "scenario; the paper's values are means over 10 cases.</p>\n";
-  // Render check (used by the headless-browser test): after load, the body carries
-  // data-render="images=<decoded>/<all> tables=<n>", and once every SVG link has been loaded
-  // as an image, data-links="svg=<decoded>/<all> links=<all fig-link>". No network, no effect
-  // on the page.
-  h << "<script>window.addEventListener('load',function(){var i=document.images,d=0;"
-       "for(var k=0;k<i.length;++k){if(i[k].complete&&i[k].naturalWidth>0)++d;}"
-       "document.body.setAttribute('data-render','images='+d+'/'+i.length+' tables='+"
-       "document.getElementsByTagName('table').length);"
-       "var a=document.querySelectorAll('a.fig-link'),s=[],ok=0,done=0;"
-       "for(var k=0;k<a.length;++k){if(/\\.svg$/.test(a[k].getAttribute('href')))s.push(a[k].href);}"
-       "var mark=function(){document.body.setAttribute('data-links','svg='+ok+'/'+s.length+"
-       "' links='+a.length);};mark();"
-       "s.forEach(function(u){var m=new Image();m.onload=function(){if(m.naturalWidth>0)++ok;"
-       "if(++done==s.length)mark();};m.onerror=function(){if(++done==s.length)mark();};"
-       "m.src=u;});});</script>\n</body></html>\n";
+  h << renderCheckScript() << "</body></html>\n";  // read by the headless-browser test
 
   const fs::path page = report / "index.html";
   smoothsim::io::writeTextAtomically(page, h.str());

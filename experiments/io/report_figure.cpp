@@ -53,4 +53,18 @@ std::string figureHtml(const metrology::io::FigureFiles& files, const std::strin
                      {"CSV (" + files.png.stem().string() + ")", "img/" + files.csv.filename().string()}});
 }
 
+std::string renderCheckScript() {
+  return "<script>window.addEventListener('load',function(){var i=document.images,d=0;"
+         "for(var k=0;k<i.length;++k){if(i[k].complete&&i[k].naturalWidth>0)++d;}"
+         "document.body.setAttribute('data-render','images='+d+'/'+i.length+' tables='+"
+         "document.getElementsByTagName('table').length);"
+         "var a=document.querySelectorAll('a.fig-link'),s=[],ok=0,done=0;"
+         "for(var k=0;k<a.length;++k){if(/\\.svg$/.test(a[k].getAttribute('href')))s.push(a[k].href);}"
+         "var mark=function(){document.body.setAttribute('data-links','svg='+ok+'/'+s.length+"
+         "' links='+a.length);};mark();"
+         "s.forEach(function(u){var m=new Image();m.onload=function(){if(m.naturalWidth>0)++ok;"
+         "if(++done==s.length)mark();};m.onerror=function(){if(++done==s.length)mark();};"
+         "m.src=u;});});</script>\n";
+}
+
 }  // namespace smoothsim::experiments

@@ -30,4 +30,10 @@ std::string figureHtml(const std::filesystem::path& png, const std::string& capt
 /// SVG and CSV.
 std::string figureHtml(const metrology::io::FigureFiles& files, const std::string& caption);
 
+/// The pages' render check (the headless-browser tests read it), a <script> for the end of
+/// <body>: after load, the body carries data-render="images=<decoded>/<all> tables=<n>", and
+/// once every SVG link (a.fig-link) has been loaded as an image,
+/// data-links="svg=<decoded>/<all> links=<all fig-link>". No network, no effect on the page.
+std::string renderCheckScript();
+
 }  // namespace smoothsim::experiments

@@ -109,6 +109,7 @@ SweepTable assembleSweepTable(const SweepSpec& spec, const fs::path& dir) {
       continue;
     }
     const json record = readCaseFile(sweepCasePath(dir, c));
+    ++t.case_revisions[record.value("git_revision", std::string())];
     for (const json& g : record.at("groups")) {
       std::vector<json> row{c.id, c.index};
       row.insert(row.end(), c.values.begin(), c.values.end());

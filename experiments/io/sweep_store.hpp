@@ -4,7 +4,9 @@
 // so a killed run leaves each case either complete or absent; and the table assembled from them,
 // DIR/results.csv and DIR/results.h5 (one row per case and group).
 
+#include <cstddef>
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -40,6 +42,9 @@ void writeSweepCase(const std::filesystem::path& dir, const SweepCase& c,
 struct SweepTable {
   std::vector<std::string> columns;
   std::vector<std::vector<nlohmann::json>> rows;
+  /// The git revisions the case records were computed at, with their number of cases ("" for
+  /// a record without one); a resumed sweep may mix revisions.
+  std::map<std::string, std::size_t> case_revisions;
 };
 
 /// Reads every case file of the sweep. Throws std::runtime_error listing the cases that are

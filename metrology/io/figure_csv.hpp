@@ -6,7 +6,9 @@
 //   line plot:  series,<x label>,<y label>[,<y label> ±]   one row per point of every series
 //               (all points given, also those a log axis cannot show);
 //   bar chart:  <x label or "category">,<series>: <y label>[,<series>: <y label> ±]...
-//               one row per category; an empty cell where a series has no value.
+//               one row per category; an empty cell where a series has no value;
+//   heat map:   "<y label> \ <x label>: <value label>",<x category>...   then one row per y
+//               category (bottom to top): the category, then its values (empty: no value).
 
 #include <string>
 
@@ -19,5 +21,8 @@ std::string linePlotCsv(const LinePlot& plot);
 
 /// The CSV text of a bar chart's values.
 std::string barChartCsv(const BarChart& chart);
+
+/// The CSV text of a heat map's grid.
+std::string heatMapCsv(const HeatMap& map);
 
 }  // namespace smoothsim::metrology::io

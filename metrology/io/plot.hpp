@@ -31,6 +31,9 @@ struct Series {
   std::vector<double> y;         ///< ordinates, finite, same size as x
   std::vector<double> y_error;   ///< optional symmetric error bars (±), empty or same size as y
   SeriesStyle style = SeriesStyle::kLine;
+  /// The point symbol (PLplot text, UTF-8; also in the legend); "" = a filled dot.
+  std::string symbol;
+  double symbol_scale = 1.0;  ///< its size relative to the default
 };
 
 struct LinePlot {
@@ -67,6 +70,24 @@ struct BarChart {
   int height_px = 640;
 };
 
+/// A grid of values over two category axes (e.g. the values of two swept keys): one cell per
+/// (x, y) pair, coloured on the viridis scale of the surface maps (map_png.hpp) with a labelled
+/// colour bar beside it; each cell shows its value (4 significant digits); cells without a value
+/// are grey with "n/a"; marked cells are outlined (thick black, thin white inside).
+struct HeatMap {
+  std::string title;
+  std::string x_label;      ///< under the x categories (with the unit)
+  std::string y_label;      ///< beside the y categories (with the unit)
+  std::string value_label;  ///< the colour bar's label, with the unit ("final rms [nm]")
+  std::vector<std::string> x_categories;  ///< left to right, at least one
+  std::vector<std::string> y_categories;  ///< bottom to top, at least one
+  /// values[iy * x_categories.size() + ix], finite; nullopt = no value. At least one value.
+  std::vector<std::optional<double>> values;
+  std::vector<std::pair<std::size_t, std::size_t>> marked;  ///< (ix, iy) of the outlined cells
+  int width_px = 720;
+  int height_px = 520;
+};
+
 /// The files of one figure.
 struct FigureFiles {
   std::filesystem::path png;  ///< raster, width_px × height_px
@@ -78,6 +99,10 @@ struct FigureFiles {
 FigureFiles writeLinePlot(const LinePlot& plot, const std::filesystem::path& stem);
 /// Writes <stem>.png, <stem>.svg and <stem>.csv (parent directory must exist), each atomically.
 FigureFiles writeBarChart(const BarChart& chart, const std::filesystem::path& stem);
+
+/// Writes <stem>.png, <stem>.svg and <stem>.csv (the grid, figure_csv.hpp; parent directory
+/// must exist), each atomically.
+FigureFiles writeHeatMap(const HeatMap& map, const std::filesystem::path& stem);
 
 /// Writes the plot to `png_path` only (parent directory must exist).
 void writeLinePlotPng(const LinePlot& plot, const std::filesystem::path& png_path);
