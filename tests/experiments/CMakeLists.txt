@@ -22,6 +22,15 @@ add_test(NAME experiments:report_renders_in_headless_chromium
 set_tests_properties(experiments:report_renders_in_headless_chromium PROPERTIES
                      SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS browser)
 
+# The sweep report page in headless Chromium, from a tiny real sweep (3 cases), and the same page
+# after a resumed run (skipped, exit 77, where chromium is not installed).
+add_executable(sweep_report_render_test cli/sweep_report_render_test.cpp)
+target_link_libraries(sweep_report_render_test PRIVATE ${OpenCV_LIBS} smoothsim_warnings)
+add_test(NAME experiments:sweep_report_renders_in_headless_chromium
+         COMMAND sweep_report_render_test $<TARGET_FILE:smoothsim> ${PROJECT_SOURCE_DIR}/experiments/configs)
+set_tests_properties(experiments:sweep_report_renders_in_headless_chromium PROPERTIES
+                     SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS browser)
+
 # Bad-input suite: one ctest per row of bad_input_cases.txt (every command × missing file, wrong
 # format, NaN, out-of-range value, unknown key, existing output): the exact exit code and the
 # exact one-line stderr message (bad_input_case.cmake). Fixtures in bad_input/.
