@@ -154,7 +154,7 @@ std::string nm(const std::optional<double>& v) { return v ? fmt::format("{:.3f}"
 
 /// A figure whose PNG is a file beside the page (relative src), with links to its SVG and CSV.
 std::string figure(const mio::FigureFiles& f, const std::string& caption_html) {
-  const std::string png = "img/" + f.png.filename().string();
+  const std::string png = fmt::format("img/{}", f.png.filename().string());
   return fmt::format(
       "<figure><img alt=\"{}\" src=\"{}\"><figcaption>{} <a class=\"fig-link\" href=\"img/{}\">"
       "SVG</a> · <a class=\"fig-link\" href=\"img/{}\">CSV</a></figcaption></figure>\n",

@@ -56,16 +56,20 @@ std::string barChartCsv(const BarChart& chart) {
 
 std::string heatMapCsv(const HeatMap& map) {
   std::string out = field(fmt::format("{} \\ {}: {}", map.y_label, map.x_label, map.value_label));
-  for (const std::string& x : map.x_categories) out += "," + field(x);
-  out += "\n";
+  for (const std::string& x : map.x_categories) {
+    out += ',';
+    out += field(x);
+  }
+  out += '\n';
   const std::size_t nx = map.x_categories.size();
   for (std::size_t iy = 0; iy < map.y_categories.size(); ++iy) {
     out += field(map.y_categories[iy]);
     for (std::size_t ix = 0; ix < nx; ++ix) {
       const std::optional<double>& v = map.values.at(iy * nx + ix);
-      out += "," + (v ? number(*v) : std::string());
+      out += ',';
+      if (v) out += number(*v);
     }
-    out += "\n";
+    out += '\n';
   }
   return out;
 }

@@ -32,7 +32,7 @@ struct Series {
   std::vector<double> y_error;   ///< optional symmetric error bars (±), empty or same size as y
   SeriesStyle style = SeriesStyle::kLine;
   /// The point symbol (PLplot text, UTF-8; also in the legend); "" = a filled dot.
-  std::string symbol;
+  std::string symbol{};
   double symbol_scale = 1.0;  ///< its size relative to the default
 };
 

@@ -85,7 +85,8 @@ int main(int argc, char** argv) {
                          "(apt-get install chromium; ./run.sh test installs it)\n");
     return 77;
   }
-  const fs::path work = fs::temp_directory_path() / ("smoothsim_sweep_report_render_" + std::to_string(::getpid()));
+  const fs::path work = fs::temp_directory_path() /
+                        std::string("smoothsim_sweep_report_render_").append(std::to_string(::getpid()));
   fs::remove_all(work);
   fs::create_directories(work);
   const fs::path sweep = work / "sweep.toml", out = work / "out";
@@ -118,7 +119,9 @@ int main(int argc, char** argv) {
   for (const std::string& href : matches(html, R"re(class="fig-link" href="([^"]+)")re")) {
     if (!fs::exists(report / href) || fs::file_size(report / href) == 0) return fail("link " + href + " does not resolve");
   }
-  if (srcs.size() != 6) return fail("expected 6 images (2 keys x rms/PV, 2 heat maps), found " + std::to_string(srcs.size()));
+  if (srcs.size() != 6) {
+    return fail(std::string("expected 6 images (2 keys x rms/PV, 2 heat maps), found ").append(std::to_string(srcs.size())));
+  }
   // The grid: rows pad 24, 30; columns pitch 6, 7.5; (24, 7.5) is not a case: an empty cell.
   for (const char* csv : {"heatmap1_BC_final_rms.csv", "heatmap2_CILM_final_rms.csv"}) {
     const std::string grid = readText(report / "img" / csv);

@@ -31,7 +31,8 @@ using smoothsim::experiments::SweepTable;
 struct Scratch {
   fs::path dir;
   explicit Scratch(const std::string& name) {
-    dir = fs::temp_directory_path() / ("smoothsim_sweep_report_test_" + name + "_" + std::to_string(::getpid()));
+    dir = fs::temp_directory_path() /
+          std::string("smoothsim_sweep_report_test_").append(name).append("_").append(std::to_string(::getpid()));
     fs::remove_all(dir);
     fs::create_directories(dir);
   }
@@ -54,7 +55,10 @@ std::size_t count(const std::string& text, const std::string& what) {
 }
 
 /// The id of synthetic case i.
-std::string fmt_id(std::size_t i) { return "c000" + std::to_string(i) + "-0000000" + std::to_string(i); }
+std::string fmt_id(std::size_t i) {
+  const std::string n = std::to_string(i);
+  return std::string("c000").append(n).append("-0000000").append(n);
+}
 
 /// A spec with the given keys (paths and texts as a sweep would hold them).
 SweepSpec spec(const std::vector<std::string>& keys) {
