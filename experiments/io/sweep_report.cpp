@@ -243,8 +243,8 @@ std::string keySection(const SweepData& d, std::size_t k, const std::vector<std:
       plot.title = title;
       plot.x_label = axisLabel(d.keys[k]);
       plot.y_label = y_label;
-      plot.width_px = 720;
-      plot.height_px = 480;
+      plot.width_px = 640;
+      plot.height_px = 440;
       for (const Line& line : lines) {
         mio::Series s;
         s.label = line.label;
@@ -278,8 +278,8 @@ std::string keySection(const SweepData& d, std::size_t k, const std::vector<std:
       chart.title = title;
       chart.x_label = axisLabel(d.keys[k]);
       chart.y_label = y_label;
-      chart.width_px = 720;
-      chart.height_px = 480;
+      chart.width_px = 640;
+      chart.height_px = 440;
       for (std::size_t p = 0; p < axis.values.size(); ++p) chart.categories.push_back(axis.label(p));
       bool any = false;
       for (const Line& line : lines) {
@@ -324,6 +324,8 @@ std::string heatMapSection(const SweepData& d, std::size_t a, std::size_t b, con
     map.x_label = axisLabel(d.keys[b]);
     map.y_label = axisLabel(d.keys[a]);
     map.value_label = "final rms [nm]";
+    map.width_px = 640;
+    map.height_px = 440;
     for (std::size_t i = 0; i < xb.values.size(); ++i) map.x_categories.push_back(xb.label(i));
     for (std::size_t i = 0; i < ya.values.size(); ++i) map.y_categories.push_back(ya.label(i));
     map.values.assign(xb.values.size() * ya.values.size(), std::nullopt);
@@ -451,7 +453,7 @@ fs::path writeSweepReport(const SweepSpec& spec, const SweepTable& table, const 
        "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #999;padding:3px 8px;"
        "text-align:right}th{background:#eee}td.l,th.l{text-align:left}"
        "td.best{font-weight:bold;background:#fff3c4}"
-       "figure{display:inline-block;margin:0.5em;vertical-align:top;max-width:720px}"
+       "figure{display:inline-block;margin:0.5em;vertical-align:top;max-width:580px}"
        "figure img{max-width:100%}figcaption{font-size:0.85em}"
        "pre{background:#f6f6f6;padding:0.5em;overflow-x:auto}</style></head><body>\n";
   h << fmt::format("<h1>smoothsim sweep — {}</h1>\n", htmlEscaped(spec.path));
@@ -474,18 +476,18 @@ fs::path writeSweepReport(const SweepSpec& spec, const SweepTable& table, const 
       kStar);
   h << bestTable(d);
 
-  h << "<h2>Final rms and PV against each swept key</h2>\n";
-  for (const std::size_t k : fixed) {
-    h << fmt::format("<p>{} has one value in every case ({}): no plot.</p>\n", htmlEscaped(d.keys[k]),
-                     htmlEscaped(keyAxis(d, k).label(0)));
-  }
-  for (const std::size_t k : varying) h << keySection(d, k, varying, img);
   if (varying.size() == 2) {
     h << heatMapSection(d, varying[0], varying[1], img);
   } else if (varying.size() > 2) {
     h << fmt::format("<p>{} keys vary: no heat map (drawn for a sweep of two keys).</p>\n",
                      varying.size());
   }
+  h << "<h2>Final rms and PV against each swept key</h2>\n";
+  for (const std::size_t k : fixed) {
+    h << fmt::format("<p>{} has one value in every case ({}): no plot.</p>\n", htmlEscaped(d.keys[k]),
+                     htmlEscaped(keyAxis(d, k).label(0)));
+  }
+  for (const std::size_t k : varying) h << keySection(d, k, varying, img);
 
   h << "<h2>All cases</h2>\n<p>Final PV and rms [nm] per case and group; " << kStar
     << " (highlighted) = the group's best case. Every column of every case (initial PV/rms, "

@@ -2,14 +2,14 @@
 // The report page of `smoothsim sweep` (issue 17 item 6): DIR/report/index.html and its figures
 // in DIR/report/img/, built from the assembled table (sweep_store.hpp), i.e. from the stored case
 // records only, so a resumed, sharded (--assemble) or MPI sweep writes the same page:
-//   - the inputs: sweep file (and its text), base config (and its text), git revision, fidelity;
 //   - the best case of each group: the lowest final rms (ties: the lower case index), marked ★
 //     in the figures and the tables;
-//   - per swept key with more than one value: final rms and final PV per group against the
-//     key's value (line plots for numeric keys, grouped bars for text keys; PNG + SVG + CSV);
 //   - when exactly two keys vary: a heat map of each group's final rms over their grid, with a
 //     colour bar (PNG + SVG, the grid as CSV);
-//   - the table of all cases: case id, each swept key's value, per group final PV and rms [nm].
+//   - per swept key with more than one value: final rms and final PV per group against the
+//     key's value (line plots for numeric keys, grouped bars for text keys; PNG + SVG + CSV);
+//   - the table of all cases: case id, each swept key's value, per group final PV and rms [nm];
+//   - the inputs: sweep file (and its text), base config (and its text), git revisions, fidelity.
 // The images are files beside the page (relative src="img/..."), nothing from the network; the
 // page is written atomically (temporary name, fsync, rename), as every figure.
 
