@@ -279,7 +279,7 @@ std::string keySection(const SweepData& d, std::size_t k, const std::vector<std:
       chart.x_label = axisLabel(d.keys[k]);
       chart.y_label = y_label;
       chart.width_px = 640;
-      chart.height_px = 440;
+      chart.height_px = 560;  // room for the legend above the bars
       for (std::size_t p = 0; p < axis.values.size(); ++p) chart.categories.push_back(axis.label(p));
       bool any = false;
       for (const Line& line : lines) {
@@ -376,7 +376,8 @@ std::string casesTable(const SweepData& d) {
   h += "</tr>\n";
   for (std::size_t i = 0; i < d.cases.size(); ++i) {
     const CaseEntry& c = d.cases[i];
-    h += fmt::format("<tr class=\"case\" id=\"case-{}\"><td class=l>{}</td>", attr(c.id), htmlEscaped(c.id));
+    h += fmt::format("<tr class=\"case\" id=\"case-{}\"><td class=\"l id\">{}</td>", attr(c.id),
+                     htmlEscaped(c.id));
     for (const json& v : c.values) h += fmt::format("<td>{}</td>", htmlEscaped(sweepCell(v)));
     for (std::size_t g = 0; g < d.groups.size(); ++g) {
       const bool best = d.best[g] == i;
@@ -451,7 +452,7 @@ fs::path writeSweepReport(const SweepSpec& spec, const SweepTable& table, const 
     << fmt::format("<title>smoothsim sweep — {}</title>", htmlEscaped(fs::path(spec.path).filename().string()))
     << "<style>body{font-family:sans-serif;margin:2em;max-width:1400px}"
        "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #999;padding:3px 8px;"
-       "text-align:right}th{background:#eee}td.l,th.l{text-align:left}"
+       "text-align:right}th{background:#eee}td.l,th.l{text-align:left}td.id{white-space:nowrap}"
        "td.best{font-weight:bold;background:#fff3c4}"
        "figure{display:inline-block;margin:0.5em;vertical-align:top;max-width:580px}"
        "figure img{max-width:100%}figcaption{font-size:0.85em}"

@@ -1,12 +1,13 @@
 // End-to-end tests of `smoothsim sweep` through the real binary (experiments/lib/sweep.hpp):
 //   sweep_e2e_test mpi_equals_one_process SMOOTHSIM CONFIG_DIR MPIRUN
 //     a 4-case --quick sweep under `mpirun --allow-run-as-root --oversubscribe -np 2` and on 2
-//     threads gives the one-process table (every column but the timing one, byte for byte);
+//     threads gives the one-process table (every column but the timing one, byte for byte) and
+//     the same report/ (page and figures, byte for byte);
 //     exit 77 (ctest SKIP) when MPIRUN is empty.
 //   sweep_e2e_test kill_and_resume SMOOTHSIM CONFIG_DIR MPIRUN
 //     a run SIGKILLed once its first case file appears leaves only complete case files; the
 //     rerun skips them (their files are not rewritten, the log counts them) and its table equals
-//     the uninterrupted one.
+//     the uninterrupted one, and so does its report/ (byte for byte).
 
 #include <signal.h>
 #include <sys/stat.h>
@@ -95,6 +96,16 @@ std::string tableWithoutTiming(const fs::path& dir) {
   return out;
 }
 
+/// Every file of DIR/report/ (the sweep report: page and figures), name → content.
+std::map<std::string, std::string> reportFiles(const fs::path& dir) {
+  std::map<std::string, std::string> files;
+  if (!fs::exists(dir / "report")) return files;
+  for (const auto& e : fs::recursive_directory_iterator(dir / "report")) {
+    if (e.is_regular_file()) files[fs::relative(e.path(), dir / "report").string()] = readText(e.path());
+  }
+  return files;
+}
+
 /// The case files (not the temporaries, which start with '.') and their modification times.
 std::map<std::string, long long> caseFiles(const fs::path& dir) {
   std::map<std::string, long long> files;
@@ -148,10 +159,14 @@ int mpiEqualsOneProcess(const Setup& s) {
   const std::string log = readText(s.work / "mpi.log");
   check(log.find("on 2 rank(s)") != std::string::npos, "the sweep ran on 2 ranks");
   check(tableWithoutTiming(s.work / "mpi") == one, "MPI table == one-process table");
+  const std::map<std::string, std::string> report = reportFiles(s.work / "one");
+  check(report.count("index.html") && report.size() > 10, "the one-process run wrote report/");
+  check(reportFiles(s.work / "mpi") == report, "MPI report/ == one-process report/, byte for byte");
   std::vector<std::string> threads = s.sweepArgs(s.work / "threads");
   threads.insert(threads.end(), {"--threads", "2"});
   check(run(threads, s.work / "threads.log") == 0, "--threads 2 exits 0");
   check(tableWithoutTiming(s.work / "threads") == one, "2-thread table == one-process table");
+  check(reportFiles(s.work / "threads") == report, "2-thread report/ == one-process report/");
   // A plain run never initializes MPI: help is clean.
   check(run({s.smoothsim, "sweep", "--help"}, s.work / "help.log") == 0 &&
             readText(s.work / "help.log").find("[grid]") != std::string::npos,
@@ -175,6 +190,7 @@ int killAndResume(const Setup& s) {
   check(rc == 128 + SIGKILL, "the run was killed (not finished)");
   check(!before.empty() && before.size() < 4, "some but not all cases finished before the kill");
   check(!fs::exists(out / "results.csv"), "no table from the killed run");
+  check(!fs::exists(out / "report"), "no report from the killed run");
   for (const auto& [name, mtime] : before) {
     const std::string text = readText(out / "cases" / name);
     check(text.size() > 2 && text.find("\"inputs_hash\"") != std::string::npos &&
@@ -193,6 +209,8 @@ int killAndResume(const Setup& s) {
     check(after.count(name) && after.at(name) == mtime, name + " was not recomputed");
   }
   check(tableWithoutTiming(out) == one, "resumed table == uninterrupted table");
+  check(!reportFiles(s.work / "one").empty() && reportFiles(out) == reportFiles(s.work / "one"),
+        "resumed report/ == uninterrupted report/, byte for byte");
   // A third run has nothing to do.
   check(run(s.sweepArgs(out), s.work / "again.log") == 0 &&
             readText(s.work / "again.log").find("4 already done (skipped), 0 to run") !=
