@@ -1,4 +1,5 @@
-// The figure style (figure_style.hpp) and the figure files (plot.hpp writeLinePlot/writeBarChart):
+// The figure style (figure_style.hpp) and the figure files (plot.hpp writeLinePlot/writeBarChart/
+// writeHeatMap):
 // tick rules, category labels measured on the PNG (they never overlap, also for the longest
 // method names), margins that keep every label inside the image, SVG that parses as XML and
 // names the title and axis labels, CSV that holds the plotted values exactly.
@@ -304,4 +305,63 @@ TEST_CASE("bar chart files: a missing value is an empty slot and an empty CSV ce
   none.series = {{"paper", {std::nullopt, std::nullopt, std::nullopt, std::nullopt}, {}}};
   CHECK_THROWS_AS(writeBarChart(none, dir / "none"), std::invalid_argument);
   CHECK_THROWS_AS(writeBarChart(chart, dir / "missing" / "bars"), std::runtime_error);
+}
+
+TEST_CASE("heat map files: viridis cells, a grey n/a cell, the grid as CSV, labels inside") {
+  HeatMap map;
+  map.title = "CILM: final rms";
+  map.x_label = "process.pitch_mm [mm]";
+  map.y_label = "tool.pad_diameter_mm [mm]";
+  map.value_label = "final rms [nm]";
+  map.x_categories = {"4.5", "6", "7.5"};
+  map.y_categories = {"24", "30"};
+  map.values = {20.0, 21.5, std::nullopt, 18.0, 19.25, 30.0};  // row 24, then row 30
+  map.marked = {{0, 1}};
+  const auto dir = scratchDir("figure_heat");
+  const FigureFiles f = writeHeatMap(map, dir / "heat");
+  CHECK(f.csv == dir / "heat.csv");
+  CHECK(readText(f.csv) ==
+        "tool.pad_diameter_mm [mm] \\ process.pitch_mm [mm]: final rms [nm],4.5,6,7.5\n"
+        "24,20,21.5,\n"
+        "30,18,19.25,30\n");
+  REQUIRE(parsesAsXml(f.svg));
+  const std::string svg = readText(f.svg);
+  CHECK(svg.find("<title>CILM: final rms</title>") != std::string::npos);
+  CHECK(svg.find("process.pitch_mm [mm]") != std::string::npos);
+
+  const cv::Mat image = cv::imread(f.png.string());
+  REQUIRE(image.cols == map.width_px);
+  REQUIRE(image.rows == map.height_px);
+  // The lowest value is viridis' first colour, the highest its last (BGR), each over at least a
+  // sizeable part of its cell; the cell without a value is the grid grey.
+  const auto area = [&](cv::Scalar bgr) {
+    cv::Mat m;
+    cv::inRange(image, bgr - cv::Scalar(2, 2, 2), bgr + cv::Scalar(2, 2, 2), m);
+    return cv::countNonZero(m);
+  };
+  const int cell = (map.width_px / 4) * (map.height_px / 4);  // well under one cell's area
+  CHECK(area(cv::Scalar(84, 1, 68)) > cell / 2);
+  CHECK(area(cv::Scalar(37, 231, 253)) > cell / 2);
+  CHECK(area(cv::Scalar(215, 215, 215)) > cell / 2);
+  // Margins fit the category, colour bar and axis labels: no ink at the border.
+  const cv::Mat dark = darkMask(image);
+  const int b = 2;
+  CHECK(cv::countNonZero(dark(cv::Range::all(), cv::Range(0, b))) == 0);
+  CHECK(cv::countNonZero(dark(cv::Range::all(), cv::Range(image.cols - b, image.cols))) == 0);
+  CHECK(cv::countNonZero(dark(cv::Range(0, b), cv::Range::all())) == 0);
+  CHECK(cv::countNonZero(dark(cv::Range(image.rows - b, image.rows), cv::Range::all())) == 0);
+
+  // All equal values still give a colour range; bad input names what is wrong.
+  HeatMap flat = map;
+  flat.values = {5.0, 5.0, 5.0, 5.0, 5.0, 5.0};
+  CHECK_NOTHROW(writeHeatMap(flat, dir / "flat"));
+  HeatMap bad = map;
+  bad.values.pop_back();
+  CHECK_THROWS_WITH(writeHeatMap(bad, dir / "bad"), Catch::Contains("5 values for 3 × 2 cells"));
+  bad = map;
+  bad.marked = {{3, 0}};
+  CHECK_THROWS_WITH(writeHeatMap(bad, dir / "bad"), Catch::Contains("marked cell (3, 0) outside"));
+  bad = map;
+  bad.values.assign(6, std::nullopt);
+  CHECK_THROWS_WITH(writeHeatMap(bad, dir / "bad"), Catch::Contains("no cell has a value"));
 }
