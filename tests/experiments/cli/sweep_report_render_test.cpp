@@ -10,7 +10,8 @@
 //   3. --screenshot: not blank, the heat maps' colours visible;
 //   4. resume: one case file removed, the rerun computes that case again and writes the same
 //      page and the same figure CSVs and PNGs, byte for byte (the report is built from the stored
-//      records only; no timing on it).
+//      records only; no timing on it);
+//   5. a job array: `--shard 0/2` and `1/2` write no report, `--assemble` then writes the same.
 // Exit code 77 (ctest SKIP_RETURN_CODE) when chromium is not installed; run.sh installs it.
 //   sweep_report_render_test SMOOTHSIM_BINARY CONFIG_DIR
 
@@ -195,8 +196,25 @@ int main(int argc, char** argv) {
     }
   }
   std::fprintf(stderr, "sweep_report_render_test: resumed run (case %s recomputed): %zu report files "
-                       "identical\nsweep_report_render_test: passed\n",
+                       "identical\n",
                removed.filename().string().c_str(), after.size());
+
+  // 5. A job array: two shards write no report, --assemble writes the same one.
+  const fs::path sharded = work / "sharded";
+  const std::string shard_cmd = shellQuoted(fs::path(argv[1])) + " sweep --quick --quiet --config " +
+                                shellQuoted(sweep) + " --out " + shellQuoted(sharded);
+  for (const char* shard : {"0/2", "1/2"}) {
+    if (run(shard_cmd + " --shard " + shard + " > " + shellQuoted(work / "shard.log") + " 2>&1") != 0) {
+      return fail(std::string("--shard ").append(shard).append(" failed (see ").append((work / "shard.log").string()) + ")");
+    }
+  }
+  if (fs::exists(sharded / "report")) return fail("a --shard run wrote report/");
+  if (run(shard_cmd + " --assemble > " + shellQuoted(work / "assemble.log") + " 2>&1") != 0) {
+    return fail("--assemble failed (see " + (work / "assemble.log").string() + ")");
+  }
+  if (reportFiles(sharded / "report") != before) return fail("--assemble after two shards wrote another report/");
+  std::fprintf(stderr, "sweep_report_render_test: 2 shards + --assemble: the same report/\n"
+                       "sweep_report_render_test: passed\n");
   fs::remove_all(work);
   return 0;
 }
