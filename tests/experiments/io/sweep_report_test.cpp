@@ -253,3 +253,38 @@ TEST_CASE("Sweep key units come from the key's name", "[sweep][report]") {
   CHECK(sweepKeyUnit("group.CILM.method").empty());
   CHECK(sweepKeyUnit("process.passes").empty());
 }
+
+TEST_CASE("Sweep report: many combinations give one line per group, one case gives no figure",
+          "[sweep][report]") {
+  Scratch s("envelope");
+  // 3 pitches x 5 pad diameters x 2 groups: 10 lines against the pitch, beyond the 8 of a plot.
+  SweepSpec sp = spec({"process.pitch_mm", "tool.pad_diameter_mm"});
+  std::vector<CaseRow> rows;
+  for (const double pitch : {4.0, 5.0, 6.0}) {
+    for (const double pad : {20.0, 22.0, 24.0, 26.0, 28.0}) {
+      rows.push_back({{json(pitch), json(pad)},
+                      {{"BC", 200.0 + pad, 40.0 - pad / 2 + pitch}, {"CILM", 150.0, 30.0 - pad / 4 + pitch}}});
+    }
+  }
+  const fs::path page_path = smoothsim::experiments::writeSweepReport(sp, table(sp, rows), s.dir);
+  const std::string page = readText(page_path);
+  CHECK(checkLinks(s.dir / "report", page) == 2 * 2 + 2);
+  CHECK(count(casesTable(page), "<tr class=\"case\"") == 15);
+  // Against the pitch: per group its lowest rms at each pitch (pad 28), 3 points per group.
+  const std::string csv = readText(s.dir / "report" / "img" / "key1_process.pitch_mm_final_rms.csv");
+  CHECK(count(csv, "BC (its best case at each value),") == 3);
+  CHECK(csv.find("BC (its best case at each value),4,30\n") != std::string::npos);
+  CHECK(csv.find("★ best case of each group,4,30\n") != std::string::npos);
+  CHECK(page.find("its case of lowest final rms at each value") != std::string::npos);
+  // Against the pad diameter: 3 pitches x 2 groups = 6 lines, one per group and pitch.
+  const std::string pad = readText(s.dir / "report" / "img" / "key2_tool.pad_diameter_mm_final_rms.csv");
+  CHECK(count(pad, "CILM: process.pitch_mm = 5,") == 5);
+
+  Scratch one("one_case");
+  const SweepSpec single = spec({"tool.pad_diameter_mm"});
+  const std::string page1 = readText(smoothsim::experiments::writeSweepReport(
+      single, table(single, {{{json(24)}, {{"BC", 250.0, 25.0}}}}), one.dir));
+  CHECK(checkLinks(one.dir / "report", page1) == 0);
+  CHECK(page1.find("tool.pad_diameter_mm has one value in every case (24): no plot") != std::string::npos);
+  CHECK(count(casesTable(page1), "★") == 1);
+}
