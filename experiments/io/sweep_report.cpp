@@ -279,7 +279,8 @@ std::string keySection(const SweepData& d, std::size_t k, const std::vector<std:
       chart.x_label = axisLabel(d.keys[k]);
       chart.y_label = y_label;
       chart.width_px = 640;
-      chart.height_px = 560;  // room for the legend above the bars
+      // The legend sits inside the top of the box, above the bars (a fifth of the height).
+      chart.height_px = static_cast<int>(std::clamp<std::size_t>(200 + 110 * lines.size(), 440, 1200));
       for (std::size_t p = 0; p < axis.values.size(); ++p) chart.categories.push_back(axis.label(p));
       bool any = false;
       for (const Line& line : lines) {
