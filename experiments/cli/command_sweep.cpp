@@ -226,7 +226,8 @@ void addSweepCommand(CLI::App& app) {
       "naming the first's process; shards share DIR (each writes only its own case files).\n"
       "With --force, temporaries a killed sweep left in DIR are removed.");
   cmd->add_option("--config", args->config, "Sweep file (TOML)")->required();
-  cmd->add_option("--out", args->out_dir, "Output directory (cases/, results.csv, results.h5, report/)")
+  cmd->add_option("--out", args->out_dir,
+                  "Output directory (cases/, results.csv, results.h5, report/)")
       ->required();
   cmd->add_option("--threads", args->threads,
                   "Worker threads per process (per MPI rank), >= 1 (default 1)");

@@ -91,7 +91,8 @@ SweepData collect(const SweepSpec& spec, const SweepTable& t) {
     if (case_at.emplace(id, d.cases.size()).second) {
       CaseEntry c;
       c.id = id;
-      c.index = row.at(c_index).is_number_unsigned() ? row.at(c_index).get<std::size_t>() : d.cases.size();
+      c.index = row.at(c_index).is_number_unsigned() ? row.at(c_index).get<std::size_t>()
+                                                     : d.cases.size();
       for (const std::size_t k : c_keys) c.values.push_back(row.at(k));
       d.cases.push_back(std::move(c));
     }
@@ -146,7 +147,8 @@ std::string fileSafe(const std::string& s) {
 /// htmlEscaped and the double quote, for attribute values.
 std::string attr(const std::string& s) {
   std::string out;
-  for (const char ch : htmlEscaped(s)) out += ch == '"' ? std::string("&quot;") : std::string(1, ch);
+  for (const char ch : htmlEscaped(s))
+    out += ch == '"' ? std::string("&quot;") : std::string(1, ch);
   return out;
 }
 
@@ -163,7 +165,9 @@ std::string figure(const mio::FigureFiles& f, const std::string& caption_html) {
 }
 
 /// "key = value" of a case for every key in `keys`.
-std::string valuesText(const SweepData& d, const CaseEntry& c, const std::vector<std::size_t>& keys) {
+std::string valuesText(const SweepData& d,
+                       const CaseEntry& c,
+                       const std::vector<std::size_t>& keys) {
   std::string out;
   for (const std::size_t k : keys) {
     out += fmt::format("{}{} = {}", out.empty() ? "" : ", ", d.keys[k],
@@ -183,8 +187,11 @@ struct Line {
 /// The lines of the plots against key `k`: per group and per combination of the other varying
 /// keys' values, or (more than kMaxLines of those) per group the case of lowest final rms at
 /// each value. Several cases on one point (a [[case]] list may repeat values): the lowest rms.
-std::vector<Line> linesFor(const SweepData& d, std::size_t k, const KeyAxis& axis,
-                           const std::vector<std::size_t>& varying, bool* envelope) {
+std::vector<Line> linesFor(const SweepData& d,
+                           std::size_t k,
+                           const KeyAxis& axis,
+                           const std::vector<std::size_t>& varying,
+                           bool* envelope) {
   std::vector<std::size_t> others;
   for (const std::size_t o : varying) {
     if (o != k) others.push_back(o);
@@ -226,7 +233,9 @@ std::optional<double> metric(const SweepData& d, std::size_t c, std::size_t g, b
 }
 
 /// The two figures (final rms, final PV) against key k.
-std::string keySection(const SweepData& d, std::size_t k, const std::vector<std::size_t>& varying,
+std::string keySection(const SweepData& d,
+                       std::size_t k,
+                       const std::vector<std::size_t>& varying,
                        const fs::path& img) {
   const KeyAxis axis = keyAxis(d, k);
   bool envelope = false;
@@ -236,7 +245,8 @@ std::string keySection(const SweepData& d, std::size_t k, const std::vector<std:
     const std::string what = rms ? "rms" : "PV";
     const std::string y_label = fmt::format("final {} [nm]", what);
     const std::string title = fmt::format("Final {} vs {}", what, d.keys[k]);
-    const fs::path stem = img / fmt::format("key{}_{}_final_{}", k + 1, fileSafe(d.keys[k]), rms ? "rms" : "pv");
+    const fs::path stem =
+        img / fmt::format("key{}_{}_final_{}", k + 1, fileSafe(d.keys[k]), rms ? "rms" : "pv");
     mio::FigureFiles files;
     if (axis.numeric) {
       mio::LinePlot plot;
@@ -280,8 +290,10 @@ std::string keySection(const SweepData& d, std::size_t k, const std::vector<std:
       chart.y_label = y_label;
       chart.width_px = 640;
       // The legend sits inside the top of the box, above the bars (a fifth of the height).
-      chart.height_px = static_cast<int>(std::clamp<std::size_t>(200 + 110 * lines.size(), 440, 1200));
-      for (std::size_t p = 0; p < axis.values.size(); ++p) chart.categories.push_back(axis.label(p));
+      chart.height_px =
+          static_cast<int>(std::clamp<std::size_t>(200 + 110 * lines.size(), 440, 1200));
+      for (std::size_t p = 0; p < axis.values.size(); ++p)
+        chart.categories.push_back(axis.label(p));
       bool any = false;
       for (const Line& line : lines) {
         mio::BarSeries s;
@@ -298,14 +310,17 @@ std::string keySection(const SweepData& d, std::size_t k, const std::vector<std:
       if (!any) continue;
       files = mio::writeBarChart(chart, stem);
     }
-    html += figure(files, fmt::format(
-        "Final {} (band-passed, in the aperture) of each group against {}{}. {} = the group's "
-        "best case (lowest final rms){}.",
-        what, htmlEscaped(axisLabel(d.keys[k])),
-        envelope ? "; one line per group through its case of lowest final rms at each value "
-                   "(too many combinations of the other keys for one line each)"
-                 : lines.size() > d.groups.size() ? "; one line per group and values of the other keys" : "",
-        kStar, axis.numeric ? "" : ", named in the legend"));
+    html += figure(
+        files,
+        fmt::format(
+            "Final {} (band-passed, in the aperture) of each group against {}{}. {} = the group's "
+            "best case (lowest final rms){}.",
+            what, htmlEscaped(axisLabel(d.keys[k])),
+            envelope ? "; one line per group through its case of lowest final rms at each value "
+                       "(too many combinations of the other keys for one line each)"
+            : lines.size() > d.groups.size() ? "; one line per group and values of the other keys"
+                                             : "",
+            kStar, axis.numeric ? "" : ", named in the legend"));
   }
   return html;
 }
@@ -333,19 +348,23 @@ std::string heatMapSection(const SweepData& d, std::size_t a, std::size_t b, con
     for (const CaseEntry& c : d.cases) {
       const std::optional<double>& r = c.groups[g].rms_nm;
       if (!r) continue;
-      std::optional<double>& cell = map.values[ya.position(c.values[a]) * xb.values.size() + xb.position(c.values[b])];
+      std::optional<double>& cell =
+          map.values[ya.position(c.values[a]) * xb.values.size() + xb.position(c.values[b])];
       if (!cell || *r < *cell) cell = r;
     }
     if (!d.best[g]) continue;
     const CaseEntry& best = d.cases[*d.best[g]];
     map.marked.emplace_back(xb.position(best.values[b]), ya.position(best.values[a]));
-    const mio::FigureFiles files =
-        mio::writeHeatMap(map, img / fmt::format("heatmap{}_{}_final_rms", g + 1, fileSafe(d.groups[g])));
-    html += figure(files, fmt::format(
-        "Group {}: final rms [nm] per case over {} (rows) × {} (columns); outlined: its best "
-        "case {} ({}). The CSV holds the grid.",
-        htmlEscaped(d.groups[g]), htmlEscaped(axisLabel(d.keys[a])), htmlEscaped(axisLabel(d.keys[b])),
-        htmlEscaped(best.id), htmlEscaped(valuesText(d, best, {a, b}))));
+    const mio::FigureFiles files = mio::writeHeatMap(
+        map, img / fmt::format("heatmap{}_{}_final_rms", g + 1, fileSafe(d.groups[g])));
+    html += figure(
+        files,
+        fmt::format(
+            "Group {}: final rms [nm] per case over {} (rows) × {} (columns); outlined: its best "
+            "case {} ({}). The CSV holds the grid.",
+            htmlEscaped(d.groups[g]), htmlEscaped(axisLabel(d.keys[a])),
+            htmlEscaped(axisLabel(d.keys[b])), htmlEscaped(best.id),
+            htmlEscaped(valuesText(d, best, {a, b}))));
   }
   return html;
 }
@@ -361,19 +380,23 @@ std::string bestTable(const SweepData& d) {
       continue;
     }
     const CaseEntry& c = d.cases[*d.best[g]];
-    h += fmt::format("<td class=l><a href=\"#case-{}\">{}</a> {}</td>", attr(c.id), htmlEscaped(c.id), kStar);
+    h += fmt::format("<td class=l><a href=\"#case-{}\">{}</a> {}</td>", attr(c.id),
+                     htmlEscaped(c.id), kStar);
     for (const json& v : c.values) h += fmt::format("<td>{}</td>", htmlEscaped(sweepCell(v)));
-    h += fmt::format("<td>{}</td><td>{}</td></tr>\n", nm(c.groups[g].pv_nm), nm(c.groups[g].rms_nm));
+    h +=
+        fmt::format("<td>{}</td><td>{}</td></tr>\n", nm(c.groups[g].pv_nm), nm(c.groups[g].rms_nm));
   }
   return h + "</table>\n";
 }
 
 std::string casesTable(const SweepData& d) {
   std::string h = "<table class=\"cases\"><tr><th rowspan=2>case</th>";
-  for (const std::string& k : d.keys) h += fmt::format("<th rowspan=2>{}</th>", htmlEscaped(axisLabel(k)));
+  for (const std::string& k : d.keys)
+    h += fmt::format("<th rowspan=2>{}</th>", htmlEscaped(axisLabel(k)));
   for (const std::string& g : d.groups) h += fmt::format("<th colspan=2>{}</th>", htmlEscaped(g));
   h += "</tr>\n<tr>";
-  for (std::size_t g = 0; g < d.groups.size(); ++g) h += "<th>final PV nm</th><th>final rms nm</th>";
+  for (std::size_t g = 0; g < d.groups.size(); ++g)
+    h += "<th>final PV nm</th><th>final rms nm</th>";
   h += "</tr>\n";
   for (std::size_t i = 0; i < d.cases.size(); ++i) {
     const CaseEntry& c = d.cases[i];
@@ -382,9 +405,10 @@ std::string casesTable(const SweepData& d) {
     for (const json& v : c.values) h += fmt::format("<td>{}</td>", htmlEscaped(sweepCell(v)));
     for (std::size_t g = 0; g < d.groups.size(); ++g) {
       const bool best = d.best[g] == i;
-      const std::string cls = best ? fmt::format(" class=\"best\" title=\"best case of {} (lowest final rms)\"",
-                                                 attr(d.groups[g]))
-                                   : std::string();
+      const std::string cls =
+          best ? fmt::format(" class=\"best\" title=\"best case of {} (lowest final rms)\"",
+                             attr(d.groups[g]))
+               : std::string();
       h += fmt::format("<td{}>{}</td><td{}>{}{}</td>", cls, nm(c.groups[g].pv_nm), cls,
                        nm(c.groups[g].rms_nm), best ? std::string(" ") + kStar : std::string());
     }
@@ -397,7 +421,8 @@ std::string inputsSection(const SweepSpec& spec, const SweepTable& table, const 
   std::string revisions;
   for (const auto& [rev, n] : table.case_revisions) {
     revisions += fmt::format("{}{} ({} case{})", revisions.empty() ? "" : ", ",
-                             htmlEscaped(rev.empty() ? std::string("not recorded") : rev), n, n == 1 ? "" : "s");
+                             htmlEscaped(rev.empty() ? std::string("not recorded") : rev), n,
+                             n == 1 ? "" : "s");
   }
   std::string h = "<h2>Inputs</h2>\n<table class=\"inputs\">";
   const auto row = [&h](const std::string& name, const std::string& value_html) {
@@ -426,13 +451,19 @@ std::string inputsSection(const SweepSpec& spec, const SweepTable& table, const 
 
 std::string sweepKeyUnit(const std::string& key) {
   static const std::vector<std::pair<std::string, std::string>> k{
-      {"_mm_per_s", "mm/s"}, {"_mm_per_min", "mm/min"}, {"_m_per_s", "m/s"}, {"_mm", "mm"},
-      {"_um", "µm"},         {"_nm", "nm"},             {"_m", "m"},         {"_deg", "°"},
-      {"_mrad", "mrad"},     {"_urad", "µrad"},         {"_rad", "rad"},     {"_rpm", "rpm"},
-      {"_s", "s"},           {"_min", "min"},           {"_kpa", "kPa"},     {"_mpa", "MPa"},
-      {"_pa", "Pa"},         {"_n", "N"},               {"_hz", "Hz"},       {"_percent", "%"}};
+      {"_mm_per_s", "mm/s"}, {"_mm_per_min", "mm/min"},
+      {"_m_per_s", "m/s"},   {"_mm", "mm"},
+      {"_um", "µm"},         {"_nm", "nm"},
+      {"_m", "m"},           {"_deg", "°"},
+      {"_mrad", "mrad"},     {"_urad", "µrad"},
+      {"_rad", "rad"},       {"_rpm", "rpm"},
+      {"_s", "s"},           {"_min", "min"},
+      {"_kpa", "kPa"},       {"_mpa", "MPa"},
+      {"_pa", "Pa"},         {"_n", "N"},
+      {"_hz", "Hz"},         {"_percent", "%"}};
   for (const auto& [suffix, unit] : k) {
-    if (key.size() > suffix.size() && key.compare(key.size() - suffix.size(), suffix.size(), suffix) == 0) {
+    if (key.size() > suffix.size() &&
+        key.compare(key.size() - suffix.size(), suffix.size(), suffix) == 0) {
       return unit;
     }
   }
@@ -450,7 +481,8 @@ fs::path writeSweepReport(const SweepSpec& spec, const SweepTable& table, const 
 
   std::ostringstream h;
   h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
-    << fmt::format("<title>smoothsim sweep — {}</title>", htmlEscaped(fs::path(spec.path).filename().string()))
+    << fmt::format("<title>smoothsim sweep — {}</title>",
+                   htmlEscaped(fs::path(spec.path).filename().string()))
     << "<style>body{font-family:sans-serif;margin:2em;max-width:1400px}"
        "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #999;padding:3px 8px;"
        "text-align:right}th{background:#eee}td.l,th.l{text-align:left}td.id{white-space:nowrap}"
@@ -464,8 +496,7 @@ fs::path writeSweepReport(const SweepSpec& spec, const SweepTable& table, const 
       "summary.json: over the aperture after piston/tilt removal and the 1–10 mm FFT band-pass. "
       "Every value on this page comes from the stored case records (cases/*.json, as "
       "results.csv): a resumed, sharded or MPI run writes the same page.</p>\n",
-      d.cases.size(), htmlEscaped(spec.base_path), d.groups.size(),
-      htmlEscaped([&] {
+      d.cases.size(), htmlEscaped(spec.base_path), d.groups.size(), htmlEscaped([&] {
         std::string g;
         for (const std::string& name : d.groups) g += (g.empty() ? "" : ", ") + name;
         return g;
@@ -486,8 +517,8 @@ fs::path writeSweepReport(const SweepSpec& spec, const SweepTable& table, const 
   }
   h << "<h2>Final rms and PV against each swept key</h2>\n";
   for (const std::size_t k : fixed) {
-    h << fmt::format("<p>{} has one value in every case ({}): no plot.</p>\n", htmlEscaped(d.keys[k]),
-                     htmlEscaped(keyAxis(d, k).label(0)));
+    h << fmt::format("<p>{} has one value in every case ({}): no plot.</p>\n",
+                     htmlEscaped(d.keys[k]), htmlEscaped(keyAxis(d, k).label(0)));
   }
   for (const std::size_t k : varying) h << keySection(d, k, varying, img);
 

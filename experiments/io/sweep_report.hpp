@@ -26,7 +26,8 @@ namespace smoothsim::experiments {
 /// base_text, quick, keys. The table needs the columns case_id, case_index, the swept keys,
 /// group, final_pv_nm and final_rms_nm (std::invalid_argument otherwise). Not thread-safe
 /// (PLplot).
-std::filesystem::path writeSweepReport(const SweepSpec& spec, const SweepTable& table,
+std::filesystem::path writeSweepReport(const SweepSpec& spec,
+                                       const SweepTable& table,
                                        const std::filesystem::path& dir);
 
 /// The unit of a key from its name's suffix ("tool.pad_diameter_mm" → "mm", "feed_mm_per_s" →

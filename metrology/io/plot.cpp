@@ -536,8 +536,8 @@ PreparedHeatMap prepare(const HeatMap& map) {
   const std::size_t nx = map.x_categories.size(), ny = map.y_categories.size();
   if (nx == 0 || ny == 0) throw std::invalid_argument("writeHeatMap: needs x and y categories");
   if (map.values.size() != nx * ny) {
-    throw std::invalid_argument(fmt::format("writeHeatMap: {} values for {} × {} cells",
-                                            map.values.size(), nx, ny));
+    throw std::invalid_argument(
+        fmt::format("writeHeatMap: {} values for {} × {} cells", map.values.size(), nx, ny));
   }
   Range r;
   for (std::size_t i = 0; i < map.values.size(); ++i) {
@@ -552,8 +552,8 @@ PreparedHeatMap prepare(const HeatMap& map) {
   if (!(r.lo <= r.hi)) throw std::invalid_argument("writeHeatMap: no cell has a value");
   for (const auto& [ix, iy] : map.marked) {
     if (ix >= nx || iy >= ny) {
-      throw std::invalid_argument(fmt::format("writeHeatMap: marked cell ({}, {}) outside {} × {}",
-                                              ix, iy, nx, ny));
+      throw std::invalid_argument(
+          fmt::format("writeHeatMap: marked cell ({}, {}) outside {} × {}", ix, iy, nx, ny));
     }
   }
   PreparedHeatMap out;
@@ -608,8 +608,8 @@ void drawHeatMap(const HeatMap& map, const PreparedHeatMap& prepared) {
   const double right = (bar_gap + bar_width + bar_label_disp + 0.9) * char_mm / page_w;
   const double top = 3.0 * char_mm / page_h;
   const double x_label = map.x_label.empty() ? 0.4 : 2.4;
-  CategoryLayout layout =
-      categoryLayout(map.x_categories, (1.0 - left - right) * page_w / static_cast<double>(nx), char_mm);
+  CategoryLayout layout = categoryLayout(
+      map.x_categories, (1.0 - left - right) * page_w / static_cast<double>(nx), char_mm);
   const double bottom = (layout.depth_chars + x_label) * char_mm / page_h;
   plvpor(left, 1.0 - right, bottom, 1.0 - top);
   plwind(0.0, static_cast<double>(nx), 0.0, static_cast<double>(ny));
@@ -618,7 +618,7 @@ void drawHeatMap(const HeatMap& map, const PreparedHeatMap& prepared) {
   const auto t_of = [&](double v) { return (v - prepared.lo) / (prepared.hi - prepared.lo); };
   const auto rect = [](double x0, double y0, double x1, double y1) {
     return std::pair<std::array<PLFLT, 5>, std::array<PLFLT, 5>>{{x0, x1, x1, x0, x0},
-                                                                  {y0, y0, y1, y1, y0}};
+                                                                 {y0, y0, y1, y1, y0}};
   };
   for (std::size_t iy = 0; iy < ny; ++iy) {
     for (std::size_t ix = 0; ix < nx; ++ix) {
@@ -746,7 +746,6 @@ FigureFiles writeBarChart(const BarChart& chart, const fs::path& stem) {
   smoothsim::io::writeTextAtomically(f.csv, barChartCsv(chart));
   return f;
 }
-
 
 FigureFiles writeHeatMap(const HeatMap& map, const fs::path& stem) {
   const PreparedHeatMap prepared = prepare(map);

@@ -31,8 +31,10 @@ using smoothsim::experiments::SweepTable;
 struct Scratch {
   fs::path dir;
   explicit Scratch(const std::string& name) {
-    dir = fs::temp_directory_path() /
-          std::string("smoothsim_sweep_report_test_").append(name).append("_").append(std::to_string(::getpid()));
+    dir = fs::temp_directory_path() / std::string("smoothsim_sweep_report_test_")
+                                          .append(name)
+                                          .append("_")
+                                          .append(std::to_string(::getpid()));
     fs::remove_all(dir);
     fs::create_directories(dir);
   }
@@ -50,7 +52,9 @@ std::string readText(const fs::path& p) {
 
 std::size_t count(const std::string& text, const std::string& what) {
   std::size_t n = 0;
-  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + what.size())) ++n;
+  for (std::size_t at = text.find(what); at != std::string::npos;
+       at = text.find(what, at + what.size()))
+    ++n;
   return n;
 }
 
@@ -89,11 +93,16 @@ SweepTable table(const SweepSpec& s, const std::vector<CaseRow>& cases) {
       std::vector<json> row{json(fmt_id(i)), json(i)};
       row.insert(row.end(), cases[i].values.begin(), cases[i].values.end());
       for (const std::string& col : g) {
-        if (col == "group") row.emplace_back(name);
-        else if (col == "final_pv_nm") row.emplace_back(pv);
-        else if (col == "final_rms_nm") row.emplace_back(rms);
-        else if (col == "time_s") row.emplace_back(1.0 + static_cast<double>(i));
-        else row.emplace_back(nullptr);
+        if (col == "group")
+          row.emplace_back(name);
+        else if (col == "final_pv_nm")
+          row.emplace_back(pv);
+        else if (col == "final_rms_nm")
+          row.emplace_back(rms);
+        else if (col == "time_s")
+          row.emplace_back(1.0 + static_cast<double>(i));
+        else
+          row.emplace_back(nullptr);
       }
       t.rows.push_back(std::move(row));
     }
@@ -106,8 +115,10 @@ SweepTable table(const SweepSpec& s, const std::vector<CaseRow>& cases) {
 /// report/ (relative, no network), the render check present. Returns the number of images.
 std::size_t checkLinks(const fs::path& report, const std::string& page) {
   std::size_t images = 0;
-  const std::regex src(R"re(<img [^>]*src="([^"]+)")re"), href(R"re(class="fig-link" href="([^"]+)")re");
-  for (auto it = std::sregex_iterator(page.begin(), page.end(), src); it != std::sregex_iterator(); ++it) {
+  const std::regex src(R"re(<img [^>]*src="([^"]+)")re"),
+      href(R"re(class="fig-link" href="([^"]+)")re");
+  for (auto it = std::sregex_iterator(page.begin(), page.end(), src); it != std::sregex_iterator();
+       ++it) {
     const std::string s = (*it)[1];
     INFO(s);
     CHECK(s.rfind("img/", 0) == 0);
@@ -115,7 +126,8 @@ std::size_t checkLinks(const fs::path& report, const std::string& page) {
     CHECK((fs::exists(report / s) && fs::file_size(report / s) > 100));
     ++images;
   }
-  for (auto it = std::sregex_iterator(page.begin(), page.end(), href); it != std::sregex_iterator(); ++it) {
+  for (auto it = std::sregex_iterator(page.begin(), page.end(), href); it != std::sregex_iterator();
+       ++it) {
     const std::string s = (*it)[1];
     INFO(s);
     CHECK((fs::exists(report / s) && fs::file_size(report / s) > 0));
@@ -158,7 +170,8 @@ TEST_CASE("Sweep report of a 1-key sweep: line plots, the table, the best case m
   // Figures: rms and PV against the key, each PNG + SVG + CSV, no heat map for one key.
   for (const char* stat : {"rms", "pv"}) {
     for (const char* ext : {".png", ".svg", ".csv"}) {
-      const fs::path f = report / "img" / (std::string("key1_tool.pad_diameter_mm_final_") + stat + ext);
+      const fs::path f =
+          report / "img" / (std::string("key1_tool.pad_diameter_mm_final_") + stat + ext);
       INFO(f);
       CHECK(fs::exists(f));
     }
@@ -216,10 +229,12 @@ TEST_CASE("Sweep report of a 2-key sweep: a heat map per group, bars for a text 
 
   // 2 varying keys x (rms, PV) + one heat map per group; the fixed key has no plot.
   CHECK(checkLinks(report, page) == 2 * 2 + 2);
-  CHECK(page.find("calibration.poses has one value in every case (40): no plot") != std::string::npos);
-  for (const char* f : {"key1_tool.pad_diameter_mm_final_rms.png", "key2_group.CILM.method_final_pv.svg",
-                        "key2_group.CILM.method_final_rms.csv", "heatmap1_BC_final_rms.png",
-                        "heatmap1_BC_final_rms.svg", "heatmap2_CILM_final_rms.csv"}) {
+  CHECK(page.find("calibration.poses has one value in every case (40): no plot") !=
+        std::string::npos);
+  for (const char* f :
+       {"key1_tool.pad_diameter_mm_final_rms.png", "key2_group.CILM.method_final_pv.svg",
+        "key2_group.CILM.method_final_rms.csv", "heatmap1_BC_final_rms.png",
+        "heatmap1_BC_final_rms.svg", "heatmap2_CILM_final_rms.csv"}) {
     INFO(f);
     CHECK(fs::exists(report / "img" / f));
   }
@@ -262,8 +277,9 @@ TEST_CASE("Sweep report: many combinations give one line per group, one case giv
   std::vector<CaseRow> rows;
   for (const double pitch : {4.0, 5.0, 6.0}) {
     for (const double pad : {20.0, 22.0, 24.0, 26.0, 28.0}) {
-      rows.push_back({{json(pitch), json(pad)},
-                      {{"BC", 200.0 + pad, 40.0 - pad / 2 + pitch}, {"CILM", 150.0, 30.0 - pad / 4 + pitch}}});
+      rows.push_back(
+          {{json(pitch), json(pad)},
+           {{"BC", 200.0 + pad, 40.0 - pad / 2 + pitch}, {"CILM", 150.0, 30.0 - pad / 4 + pitch}}});
     }
   }
   const fs::path page_path = smoothsim::experiments::writeSweepReport(sp, table(sp, rows), s.dir);
@@ -271,13 +287,15 @@ TEST_CASE("Sweep report: many combinations give one line per group, one case giv
   CHECK(checkLinks(s.dir / "report", page) == 2 * 2 + 2);
   CHECK(count(casesTable(page), "<tr class=\"case\"") == 15);
   // Against the pitch: per group its lowest rms at each pitch (pad 28), 3 points per group.
-  const std::string csv = readText(s.dir / "report" / "img" / "key1_process.pitch_mm_final_rms.csv");
+  const std::string csv =
+      readText(s.dir / "report" / "img" / "key1_process.pitch_mm_final_rms.csv");
   CHECK(count(csv, "BC (its best case at each value),") == 3);
   CHECK(csv.find("BC (its best case at each value),4,30\n") != std::string::npos);
   CHECK(csv.find("★ best case of each group,4,30\n") != std::string::npos);
   CHECK(page.find("its case of lowest final rms at each value") != std::string::npos);
   // Against the pad diameter: 3 pitches x 2 groups = 6 lines, one per group and pitch.
-  const std::string pad = readText(s.dir / "report" / "img" / "key2_tool.pad_diameter_mm_final_rms.csv");
+  const std::string pad =
+      readText(s.dir / "report" / "img" / "key2_tool.pad_diameter_mm_final_rms.csv");
   CHECK(count(pad, "CILM: process.pitch_mm = 5,") == 5);
 
   Scratch one("one_case");
@@ -285,6 +303,7 @@ TEST_CASE("Sweep report: many combinations give one line per group, one case giv
   const std::string page1 = readText(smoothsim::experiments::writeSweepReport(
       single, table(single, {{{json(24)}, {{"BC", 250.0, 25.0}}}}), one.dir));
   CHECK(checkLinks(one.dir / "report", page1) == 0);
-  CHECK(page1.find("tool.pad_diameter_mm has one value in every case (24): no plot") != std::string::npos);
+  CHECK(page1.find("tool.pad_diameter_mm has one value in every case (24): no plot") !=
+        std::string::npos);
   CHECK(count(casesTable(page1), "★") == 1);
 }
