@@ -635,13 +635,16 @@ void drawHeatMap(const HeatMap& map, const PreparedHeatMap& prepared) {
       plcol0(kBackground);  // white lines between the cells
       plwidth(1.0);
       plline(5, xs.data(), ys.data());
-      // The value, white on the dark half of the scale, black on the light half; shrunk to fit.
+      // The value, white on the dark half of the scale, black on the light half; shrunk to fit,
+      // left out where even 45 % of the font does not fit the cell (the CSV has every value).
       const std::string text = v ? fmt::format("{:.4g}", *v) : std::string("n/a");
       const double fit = 0.85 * cell_w_mm / (textWidthChars(text) * char_mm);
-      plschr(0.0, 1.1 * std::clamp(fit, 0.45, 1.0));
-      plcol0(v && t < 0.55 ? kBackground : kForeground);
-      plptex(x + 0.5, y + 0.5, 1.0, 0.0, 0.5, text.c_str());
-      plschr(0.0, 1.1);
+      if (fit >= 0.45) {
+        plschr(0.0, 1.1 * std::min(fit, 1.0));
+        plcol0(v && t < 0.55 ? kBackground : kForeground);
+        plptex(x + 0.5, y + 0.5, 1.0, 0.0, 0.5, text.c_str());
+        plschr(0.0, 1.1);
+      }
     }
   }
   for (const auto& [ix, iy] : map.marked) {

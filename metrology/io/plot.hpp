@@ -72,8 +72,9 @@ struct BarChart {
 
 /// A grid of values over two category axes (e.g. the values of two swept keys): one cell per
 /// (x, y) pair, coloured on the viridis scale of the surface maps (map_png.hpp) with a labelled
-/// colour bar beside it; each cell shows its value (4 significant digits); cells without a value
-/// are grey with "n/a"; marked cells are outlined (thick black, thin white inside).
+/// colour bar beside it; each cell shows its value (4 significant digits, unless the cell is too
+/// narrow for it even in a smaller font); cells without a value are grey with "n/a"; marked
+/// cells are outlined (thick black, thin white inside).
 struct HeatMap {
   std::string title;
   std::string x_label;      ///< under the x categories (with the unit)
