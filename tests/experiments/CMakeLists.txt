@@ -5,7 +5,8 @@ smoothsim_test(NAME experiments_lib_test
                        lib/second_reflector_test.cpp lib/height_reference_test.cpp lib/budget_test.cpp
                        lib/inputs_test.cpp
                DEPS smoothsim_experiments)
-smoothsim_test(NAME experiments_io_test SOURCES io/sweep_store_test.cpp io/realisation_store_test.cpp
+smoothsim_test(NAME experiments_io_test SOURCES io/sweep_store_test.cpp io/sweep_report_test.cpp
+                       io/realisation_store_test.cpp
                        io/summary_reference_test.cpp
                DEPS smoothsim_experiments_io)
 # `experiment run` / `check` in process through the commands (the CLI library).
@@ -20,6 +21,15 @@ target_link_libraries(report_render_test PRIVATE ${OpenCV_LIBS} PkgConfig::HDF5
 add_test(NAME experiments:report_renders_in_headless_chromium
          COMMAND report_render_test $<TARGET_FILE:smoothsim> ${PROJECT_SOURCE_DIR}/experiments/configs)
 set_tests_properties(experiments:report_renders_in_headless_chromium PROPERTIES
+                     SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS browser)
+
+# The sweep report page in headless Chromium, from a tiny real sweep (3 cases), and the same page
+# after a resumed run (skipped, exit 77, where chromium is not installed).
+add_executable(sweep_report_render_test cli/sweep_report_render_test.cpp)
+target_link_libraries(sweep_report_render_test PRIVATE ${OpenCV_LIBS} smoothsim_warnings)
+add_test(NAME experiments:sweep_report_renders_in_headless_chromium
+         COMMAND sweep_report_render_test $<TARGET_FILE:smoothsim> ${PROJECT_SOURCE_DIR}/experiments/configs)
+set_tests_properties(experiments:sweep_report_renders_in_headless_chromium PROPERTIES
                      SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS browser)
 
 # Bad-input suite: one ctest per row of bad_input_cases.txt (every command × missing file, wrong
