@@ -46,7 +46,28 @@ JointVector effectiveJointAngles(const PerturbedRobot& robot, const JointVector&
       q_eff[jj] += robot.compliance.compliance_rad_per_Nm[j] * tau[jj];
     }
   }
+  if (robot.joint_deflection) q_eff += robot.joint_deflection(q);
   return q_eff;
+}
+
+bool hasJointErrors(const PerturbedRobot& robot) {
+  bool any = static_cast<bool>(robot.joint_deflection);
+  for (const auto& harmonics : robot.gear) any = any || !harmonics.empty();
+  for (double c : robot.compliance.compliance_rad_per_Nm) any = any || c != 0.0;
+  return any;
+}
+
+JointVector commandedJointAngles(const PerturbedRobot& robot, const JointVector& q_effective,
+                                 double tolerance_rad, int max_iterations) {
+  JointVector q = q_effective;
+  if (!hasJointErrors(robot)) return q;
+  for (int k = 0; k < max_iterations; ++k) {
+    const JointVector next = q_effective - (effectiveJointAngles(robot, q) - q);
+    const double step = (next - q).cwiseAbs().maxCoeff();
+    q = next;
+    if (!(step > tolerance_rad)) break;
+  }
+  return q;
 }
 
 Pose toolPose(const PerturbedRobot& robot, const JointVector& q) {

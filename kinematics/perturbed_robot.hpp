@@ -5,6 +5,7 @@
 #include "kinematics/robot_model.hpp"
 
 #include <array>
+#include <functional>
 #include <vector>
 
 namespace smoothsim::kinematics {
@@ -33,7 +34,24 @@ struct PerturbedRobot {
   RobotModel geometric;                                    ///< nominal + geometric errors
   GravityCompliance compliance;                            ///< gravity-driven joint deflection
   std::array<std::vector<GearHarmonic>, kNumJoints> gear;  ///< per-joint periodic errors
+  /// Any further joint-space deflection Δq(q) of the commanded angles q, added after the gear and
+  /// compliance terms, e.g. the compliance and joint-gain terms of an identified model file
+  /// (calibration::deflectedJoints(model, q) − q, experiments/lib/robot_setup.hpp). Empty
+  /// (default): none.
+  std::function<JointVector(const JointVector&)> joint_deflection;
 };
+
+/// True when `robot` has a non-geometric term (gear, compliance or joint_deflection), i.e.
+/// effectiveJointAngles() may differ from the commanded angles.
+bool hasJointErrors(const PerturbedRobot& robot);
+
+/// The commanded angles q whose effective angles effectiveJointAngles(robot, q) are `q_effective`:
+/// the fixed point of q ← q_effective − Δq(q), from q = q_effective, until the step is below
+/// `tolerance_rad` (∞-norm) or after `max_iterations`; it converges when the deflection's
+/// joint-space Jacobian has a norm below 1 (compliance, gains and gear errors of a real arm: ~1e-3).
+/// `q_effective` itself when the robot has no joint errors. The caller checks the residual.
+JointVector commandedJointAngles(const PerturbedRobot& robot, const JointVector& q_effective,
+                                 double tolerance_rad = 1e-15, int max_iterations = 100);
 
 /// Gravity torque τ_j [N·m] about each joint axis at q for the lumped masses (geometric model).
 JointVector gravityTorques(const RobotModel& model,

@@ -46,7 +46,7 @@ void checkInputs(const Path& path, const ExecutionOptions& options) {
 // Both groups share this loop; `identified` == nullptr is BC.
 Execution run(const Path& path, const Placement& placement,
               const kinematics::RobotModel& controller,
-              const kinematics::RobotModel* identified,
+              const kinematics::PerturbedRobot* identified,
               const kinematics::PerturbedRobot& robot, const ExecutionOptions& options) {
   checkInputs(path, options);
   const auto start = std::chrono::steady_clock::now();
@@ -60,6 +60,8 @@ Execution run(const Path& path, const Placement& placement,
 
   JointVector q_previous = options.q_reference_start;       // controller joint state
   JointVector q_star_previous = options.q_reference_start;  // identified-model solution
+  JointVector q_effective_previous = options.q_reference_start;  // ... before its joint terms
+  const bool joint_terms = identified != nullptr && kinematics::hasJointErrors(*identified);
   const auto fail = [&](int i, const IkResult& ik, const char* which) {
     ExecutedPoint& e = out.points[static_cast<std::size_t>(i)];
     e.status = ik.status;
@@ -79,15 +81,29 @@ Execution run(const Path& path, const Placement& placement,
     e.world_T_target = world_T_part * partTTool(point, placement);
     e.world_T_commanded = e.world_T_target;
     if (identified != nullptr) {
-      const IkResult ik_m =
-          kinematics::inverseKinematics(*identified, e.world_T_target, q_star_previous, options.ik);
+      IkResult ik_m = kinematics::inverseKinematics(identified->geometric, e.world_T_target,
+                                                    q_effective_previous, options.ik);
       summary.ik_iterations += ik_m.iterations;
       if (!ik_m.ok()) {
         fail(i, ik_m, "identified-model");
         continue;
       }
+      q_effective_previous = ik_m.q;
       q_star_previous = ik_m.q;
-      e.world_T_commanded = kinematics::toolPose(controller, ik_m.q);
+      if (joint_terms) {  // the commanded angles the model's joint terms deflect onto ik_m.q
+        q_star_previous = kinematics::commandedJointAngles(*identified, ik_m.q);
+        const double residual =
+            (kinematics::effectiveJointAngles(*identified, q_star_previous) - ik_m.q)
+                .cwiseAbs()
+                .maxCoeff();
+        if (!(residual <= 1e-12)) {
+          ik_m.status = IkStatus::kNotConverged;
+          ik_m.message = fmt::format("joint terms not inverted (residual {:.3g} rad)", residual);
+          fail(i, ik_m, "identified-model");
+          continue;
+        }
+      }
+      e.world_T_commanded = kinematics::toolPose(controller, q_star_previous);
     }
     const IkResult ik =
         kinematics::inverseKinematics(controller, e.world_T_commanded, q_previous, options.ik);
@@ -143,6 +159,15 @@ Execution executePath(const Path& path, const Placement& placement,
 Execution executeCompensatedPath(const Path& path, const Placement& placement,
                                  const kinematics::RobotModel& controller,
                                  const kinematics::RobotModel& identified,
+                                 const kinematics::PerturbedRobot& robot,
+                                 const ExecutionOptions& options) {
+  const kinematics::PerturbedRobot model = kinematics::exactRobot(identified);
+  return run(path, placement, controller, &model, robot, options);
+}
+
+Execution executeCompensatedPath(const Path& path, const Placement& placement,
+                                 const kinematics::RobotModel& controller,
+                                 const kinematics::PerturbedRobot& identified,
                                  const kinematics::PerturbedRobot& robot,
                                  const ExecutionOptions& options) {
   return run(path, placement, controller, &identified, robot, options);

@@ -78,6 +78,17 @@ Execution executeCompensatedPath(const Path& path, const Placement& placement,
                                  const kinematics::PerturbedRobot& robot,
                                  const ExecutionOptions& options = {});
 
+/// Compensated with a model that also has joint-space terms (e.g. an identified model file's
+/// compliance and joint gains as PerturbedRobot::joint_deflection): q_e = IK of
+/// identified.geometric, q* = kinematics::commandedJointAngles(identified, q_e) (the commanded
+/// angles the model deflects onto q_e), then as above. A point whose q* does not reproduce q_e
+/// to 1e-12 rad fails (kNotConverged). Without joint terms this is the RobotModel overload.
+Execution executeCompensatedPath(const Path& path, const Placement& placement,
+                                 const kinematics::RobotModel& controller,
+                                 const kinematics::PerturbedRobot& identified,
+                                 const kinematics::PerturbedRobot& robot,
+                                 const ExecutionOptions& options = {});
+
 /// The error of `world_T_actual` against the dwell point (contact point, tool axis −n), in the
 /// local surface frame n, t_along = feed direction, t_across = n × t_along (toolpath/path.hpp):
 /// Δp = p_actual − p_point; normal_m = Δp·n (+ = away from the material), along_m, across_m;

@@ -34,8 +34,9 @@ std::size_t nearestPoint(const Path& path, const Eigen::Vector2d& xy_m) {
 TouchOff touchOff(const Asphere& asphere, const Eigen::Vector2d& xy_m, const Path& path,
                   const Execution& executed_path, const Placement& placement,
                   const kinematics::RobotModel& controller,
-                  const kinematics::RobotModel* identified, const kinematics::PerturbedRobot& robot,
-                  const ExecutionOptions& options, std::string_view where) {
+                  const kinematics::PerturbedRobot* identified,
+                  const kinematics::PerturbedRobot& robot, const ExecutionOptions& options,
+                  std::string_view where) {
   const double r = xy_m.norm();
   const double r_max = 0.5 * asphere.aperture_diameter_m;
   if (!xy_m.allFinite() || !(r <= r_max)) {

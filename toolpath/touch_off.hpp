@@ -49,8 +49,8 @@ struct TouchOff {
 };
 
 /// Brings the tool onto `asphere` at `xy_m` through `controller` and `robot` — compensated with
-/// `identified` when it is not null, exactly as executeCompensatedPath() does — the way an
-/// operator jogs there from the path: the IK starts from the executed joints of the path point
+/// `identified` (its geometry and any joint terms) when it is not null, exactly as
+/// executeCompensatedPath() does — the way an operator jogs there from the path: the IK starts from the executed joints of the path point
 /// nearest to xy (so the touch-off runs on the path's IK branch), and the tool keeps that point's
 /// spin about its axis (its feed direction and line parity, partTTool()), since the spin changes
 /// which tool-frame errors reach the contact point. `executed_path` is `path` run by the same
@@ -60,8 +60,9 @@ struct TouchOff {
 TouchOff touchOff(const Asphere& asphere, const Eigen::Vector2d& xy_m, const Path& path,
                   const Execution& executed_path, const Placement& placement,
                   const kinematics::RobotModel& controller,
-                  const kinematics::RobotModel* identified, const kinematics::PerturbedRobot& robot,
-                  const ExecutionOptions& options, std::string_view where = "touch-off point");
+                  const kinematics::PerturbedRobot* identified,
+                  const kinematics::PerturbedRobot& robot, const ExecutionOptions& options,
+                  std::string_view where = "touch-off point");
 
 /// Index of the path point whose (x, y) is nearest to xy_m (ties: the first). Precondition: the
 /// path is not empty.
