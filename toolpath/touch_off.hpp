@@ -50,8 +50,9 @@ struct TouchOff {
 
 /// Brings the tool onto `asphere` at `xy_m` through `controller` and `robot` — compensated with
 /// `identified` (its geometry and any joint terms) when it is not null, exactly as
-/// executeCompensatedPath() does — the way an operator jogs there from the path: the IK starts from the executed joints of the path point
-/// nearest to xy (so the touch-off runs on the path's IK branch), and the tool keeps that point's
+/// executeCompensatedPath() does — the way an operator jogs there from the path: the IK starts
+/// from the executed joints of the path point nearest to xy (so the touch-off runs on the path's
+/// IK branch), and the tool keeps that point's
 /// spin about its axis (its feed direction and line parity, partTTool()), since the spin changes
 /// which tool-frame errors reach the contact point. `executed_path` is `path` run by the same
 /// controller and robot.
