@@ -18,9 +18,12 @@ smoothsim_module(NAME experiments
   SOURCES lib/config_keys.cpp lib/config_key_table.cpp lib/simulate_config.cpp lib/pipeline.cpp
           lib/fit.cpp lib/sweep.cpp lib/sweep_runner.cpp lib/utc_now.cpp lib/groups.cpp
           lib/realisations.cpp lib/paper_metrology.cpp lib/parameter_table.cpp lib/budget.cpp
+          lib/robot_setup.cpp
   PUBLIC_DEPS smoothsim::kinematics smoothsim::metrology smoothsim::calibration smoothsim::toolpath
               smoothsim::removal tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
-  PRIVATE_DEPS smoothsim::git_revision fmt::fmt MPI::MPI_CXX Threads::Threads)
+  # calibration_io: the [robot] true_model and [[group]] model files (lib/robot_setup.cpp)
+  PRIVATE_DEPS smoothsim::calibration_io smoothsim::git_revision fmt::fmt MPI::MPI_CXX
+               Threads::Threads)
 
 smoothsim_module(NAME experiments_io
   SOURCES io/h5_writer.cpp io/summary.cpp io/report.cpp io/report_figure.cpp io/sweep_store.cpp

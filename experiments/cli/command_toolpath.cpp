@@ -6,6 +6,7 @@
 // --out.
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
@@ -115,7 +116,8 @@ void printTable(const ExperimentSetup& s, const std::vector<GroupResult>& runs) 
     const tp::PathErrorStatistics& e = r.path_errors;
     std::printf("%-6s %-14s %10.4f %10.4f %10.4f %10.4f %12.4f %12.4f\n", r.config.name.c_str(),
                 r.config.method.c_str(), e.en_rms_m * 1e3, e.en_max_m * 1e3, e.et_rms_m * 1e3,
-                e.tilt_rms_rad * 1e3, e.position_rms_m * 1e3, r.calibration_test_rmse_m * 1e3);
+                e.tilt_rms_rad * 1e3, e.position_rms_m * 1e3,
+                r.calibration_test_rmse_m ? *r.calibration_test_rmse_m * 1e3 : std::nan(""));
   }
 }
 

@@ -81,6 +81,12 @@ std::string readText(const std::string& path) {
 std::string cell(const json& v, const char* fmt_spec = "{:.3f}") {
   return v.is_number() ? fmt::format(fmt::runtime(fmt_spec), v.get<double>()) : "–";
 }
+/// The group's method, or for a model-file group the file and its term set (escaped).
+std::string methodCell(const json& g) {
+  if (!g.contains("model_file")) return g["method"].get<std::string>();
+  return "model " + htmlEscaped(g["model_file"].get<std::string>()) + " (" +
+         htmlEscaped(g["model_terms"].get<std::string>()) + ")";
+}
 std::string pct(const json& v) {
   return v.is_number() ? fmt::format("{:+.1f} %", 100 * v.get<double>()) : "–";
 }
@@ -194,7 +200,7 @@ fs::path writeReport(const std::vector<ExperimentResult>& results, const json& s
           "<tr><td class=l>{}</td><td class=l>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>"
           "<td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}<br><span class=paper>{}</span></td>"
           "<td>{}<br><span class=paper>{}</span></td></tr>\n",
-          g["name"].get<std::string>(), g["method"].get<std::string>(),
+          g["name"].get<std::string>(), methodCell(g),
           cell(g["calibration_test_rmse_mm"], "{:.4f}"), cell(g["path_en_rms_mm"], "{:.4f}"),
           both("initial_pv_nm"), both("initial_rms_nm"), both("final_pv_nm"),
           both("final_rms_nm"), both("cross_pv_nm"), both("cross_rms_nm"), pct(d["final_pv"]),
@@ -355,7 +361,7 @@ fs::path writeReport(const std::vector<ExperimentResult>& results, const json& s
       h << fmt::format("<tr><td class=l>{}</td><td class=l>{}</td><td class=l>{}</td><td>{}</td>"
                        "<td>{}</td></tr>\n",
                        e["id"].get<std::string>(), g["name"].get<std::string>(),
-                       g["method"].get<std::string>(), cell(g["calibration_test_rmse_mm"], "{:.4f}"),
+                       methodCell(g), cell(g["calibration_test_rmse_mm"], "{:.4f}"),
                        paper ? fmt::format("{:.4f}", paper->test_rmse_mm) : "–");
     }
   }

@@ -15,6 +15,8 @@ namespace {
 using nlohmann::json;
 
 json optional(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
+/// A length [m] in mm, or null (not applicable).
+json optionalMm(const std::optional<double>& v_m) { return v_m ? json(*v_m * 1e3) : json(nullptr); }
 
 /// (BC − value)/BC, null when either is missing or BC is 0.
 json reduction(const json& bc, const json& value) {
@@ -81,20 +83,34 @@ json summaryJson(const std::vector<ExperimentResult>& results, bool quick) {
     e["time_s"] = r.time_s;
     e["settings_used"] = effectiveSettings(c);  // every key, config units (config_keys.hpp)
     e["fit"] = c.fit;
-    e["calibration_bc_test_rmse_mm"] = r.calibration_bc_rmse_m * 1e3;
+    e["calibration_bc_test_rmse_mm"] = optionalMm(r.calibration_bc_rmse_m);
+    if (c.true_model_file) {  // [robot] true_model (experiments/lib/robot_setup.hpp)
+      e["true_model"] = {{"robot", c.true_model_file->robot},
+                         {"file", c.true_model_file->path},
+                         {"terms", c.true_model_file->term_set}};
+    }
     json groups = json::array();
     for (const GroupResult& g : r.groups) {
       json j;
       j["name"] = g.config.name;
-      j["method"] = g.config.method;
-      j["role"] = g.config.method == "none" ? "baseline (BC; the fit target)" : "prediction";
+      j["method"] = g.config.model_file ? "model" : g.config.method;
+      if (g.config.model_file) {  // [[group]] model (experiments/lib/robot_setup.hpp)
+        j["model_file"] = g.config.model_file->path;
+        j["model_terms"] = g.config.model_file->term_set;
+      }
+      j["role"] = g.config.baseline() ? "baseline (BC; the fit target)" : "prediction";
       j["surface_seed"] = g.config.surface_seed;
       j["height_reference"] = toolpath::heightReferenceName(g.height_reference);
       if (g.touch_off) {
         j["touch_off"] = {{"xy_mm", {g.touch_off->xy_m.x() * 1e3, g.touch_off->xy_m.y() * 1e3}},
                           {"normal_error_mm", g.touch_off->normal_error_m * 1e3}};
       }
-      j["calibration_test_rmse_mm"] = g.calibration_test_rmse_m * 1e3;
+      j["calibration_test_rmse_mm"] = optionalMm(g.calibration_test_rmse_m);
+      if (!g.calibration_test_rmse_m) {
+        j["calibration_test_rmse_note"] =
+            "not applicable: no simulated tracker measurements of this robot to test the model on "
+            "(a model file's own fit record holds its RMSE)";
+      }
       j["initial_pv_nm"] = g.initial_eval.statistics.pv_m * 1e9;
       j["initial_rms_nm"] = g.initial_eval.statistics.rms_m * 1e9;
       j["final_pv_nm"] = g.final_eval.statistics.pv_m * 1e9;

@@ -34,9 +34,11 @@ std::vector<Eigen::Vector3d> partPositions(const GroupResult& run, const kin::Po
 }
 
 std::string groupLabel(const GroupResult& run) {
-  if (run.config.method == kMethodNone) return fmt::format("uncompensated ({})", run.config.name);
+  if (run.config.baseline()) return fmt::format("uncompensated ({})", run.config.name);
   if (run.config.method == kMethodTrueGeometry) return "compensated, true geometry";
-  return fmt::format("compensated, {} ({})", run.config.name, run.config.method);
+  return fmt::format("compensated, {} ({})", run.config.name,
+                     run.config.model_file ? "model " + run.config.model_file->term_set
+                                           : run.config.method);
 }
 
 // The legend sits in the top-right corner of the plot: extend the y range above the data by

@@ -68,9 +68,11 @@ json toolpathResultJson(const ExperimentSetup& s, const std::vector<GroupResult>
     g["position_rms_reduction_vs_bc"] =
         runs.front().path_errors.position_rms_m / r.path_errors.position_rms_m;
     g["execution_time_s"] = r.execution.summary.time_s;
-    if (r.config.method != kMethodTrueGeometry) {  // TRUTH is not identified from the tracker
-      g["workspace_rmse_mm"] = r.calibration_test_rmse_m * 1e3;
-      g["workspace_rmse_reduction_vs_bc"] = s.calibration_bc_rmse_m / r.calibration_test_rmse_m;
+    // TRUTH is not identified from the tracker; nothing to test on under a true model / file
+    if (r.config.method != kMethodTrueGeometry && r.calibration_test_rmse_m &&
+        s.calibration_bc_rmse_m) {
+      g["workspace_rmse_mm"] = *r.calibration_test_rmse_m * 1e3;
+      g["workspace_rmse_reduction_vs_bc"] = *s.calibration_bc_rmse_m / *r.calibration_test_rmse_m;
       g["identify_time_s"] = r.identify_time_s;
     }
     groups.push_back(std::move(g));
@@ -80,7 +82,8 @@ json toolpathResultJson(const ExperimentSetup& s, const std::vector<GroupResult>
           {"n_points_aperture", runs.front().path_errors.n_points},
           {"process_time_s", tp::processTime(path)},
           {"statistics_over", "dwell points inside the clear aperture"},
-          {"workspace_bc_rmse_mm", s.calibration_bc_rmse_m * 1e3},
+          {"workspace_bc_rmse_mm", s.calibration_bc_rmse_m ? json(*s.calibration_bc_rmse_m * 1e3)
+                                                           : json(nullptr)},
           {"settings", settingsJson(s, quick)},
           {"groups", groups}};
 }

@@ -9,6 +9,7 @@
 
 #include "experiments/lib/config_keys.hpp"
 #include "experiments/lib/groups.hpp"
+#include "experiments/lib/robot_setup.hpp"
 #include "removal/initial_surface.hpp"
 #include "removal/tool.hpp"
 #include "toolpath/asphere.hpp"
@@ -213,6 +214,11 @@ std::vector<ConfigKey> buildConfigKeys() {
                            {"convex", toolpath::SurfaceSense::kConvex}},
                        SMOOTHSIM_KEY_FIELD(asphere.sense)),
       text<Exp>("experiment", "title", {}, SMOOTHSIM_KEY_FIELD(title)),
+      // [robot] (robot_setup.hpp): the controller's nominal robot and, optionally, the real
+      // robot from a model file of `smoothsim calibrate` (read and checked by
+      // loadExperimentConfig; relative to the config's directory)
+      text<Exp>("robot", "preset", robotPresets(), SMOOTHSIM_KEY_FIELD(robot_preset)),
+      text<Exp>("robot", "true_model", {}, SMOOTHSIM_KEY_FIELD(true_model)),
       // [calibration]
       text<Exp>("calibration", "scenario", {}, SMOOTHSIM_KEY_FIELD(scenario)),
       integer<Exp>("calibration", "seed", kSeeds, SMOOTHSIM_KEY_FIELD(scenario_seed)),
@@ -252,6 +258,8 @@ std::vector<ConfigKey> buildConfigKeys() {
       // [[group]] (one GroupConfig each; surface_seed defaults to 1 + the group's index)
       required(text<Grp>("group", "name", {}, SMOOTHSIM_KEY_FIELD(name))),
       text<Grp>("group", "method", groupMethods(), SMOOTHSIM_KEY_FIELD(method)),
+      // a model file to compensate with instead of a method (not both: loadExperimentConfig)
+      text<Grp>("group", "model", {}, SMOOTHSIM_KEY_FIELD(model)),
       integer<Grp>("group", "surface_seed", kSeeds, SMOOTHSIM_KEY_FIELD(surface_seed)),
       optionalNumber<Grp>("group", "paper_initial_pv_nm", SMOOTHSIM_KEY_FIELD(paper.initial_pv_nm)),
       optionalNumber<Grp>("group", "paper_initial_rms_nm", SMOOTHSIM_KEY_FIELD(paper.initial_rms_nm)),

@@ -21,8 +21,8 @@ std::string listed(const std::vector<std::string>& names) {
 /// The sections of each file, in the order messages list them.
 const std::vector<std::string> kSimulateSections{"surface", "tool", "process", "path", "errors", "engine"};
 const std::vector<std::string> kExperimentSections{
-    "experiment", "calibration", "metrology", "quick", "group", "fit",
-    "surface",    "tool",        "process",   "path",  "engine"};
+    "experiment", "robot", "calibration", "metrology", "quick", "group", "fit",
+    "surface",    "tool",  "process",     "path",      "engine"};
 
 std::string where(const std::string& file, const std::string& key, const toml::node& node) {
   return fmt::format("{}: key '{}' (line {})", file, key, node.source().begin.line);

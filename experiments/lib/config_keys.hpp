@@ -123,8 +123,9 @@ nlohmann::json keyValueJson(const KeyValue& value);
 /// spellings) or a required key missing. Records each key's line in key_lines (simulate file:
 /// config.key_lines; experiment file: config.removal.key_lines; group keys as "group[i].name").
 /// A simulate file has [surface], [tool], [process], [path], [errors], [engine]; an experiment
-/// file those but [errors], plus [experiment], [calibration], [metrology], [quick], [[group]]
-/// and the [fit] record (read by the caller, not keys). Constraints between keys are the caller's.
+/// file those but [errors], plus [experiment], [robot], [calibration], [metrology], [quick],
+/// [[group]] and the [fit] record (read by the caller, not keys). Constraints between keys are
+/// the caller's.
 void parseConfigKeys(const toml::table& root, const std::string& file, SimulateConfig& config);
 void parseConfigKeys(const toml::table& root, const std::string& file, ExperimentConfig& config);
 

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
 #include <limits>
 #include <numbers>
 #include <set>
@@ -62,6 +63,52 @@ toml::table withFittedValues(const toml::table& root, const toml::table& fit,
   return out;
 }
 
+/// The directory a relative file name in `node` resolves against: that of the file the node was
+/// read from (a sweep's override: the sweep file), else of `config_path`.
+std::string directoryOf(const toml::node* node, const std::string& config_path) {
+  const std::string file =
+      node && node->source().path ? *node->source().path : config_path;
+  return std::filesystem::path(file).parent_path().string();
+}
+
+/// [robot] and the groups' model files (robot_setup.hpp): reads and checks every file.
+template <class At>
+void checkRobotKeys(const toml::table& root, const std::string& path, const At& at,
+                    ExperimentConfig& c) {
+  const std::map<std::string, int>& lines = c.removal.key_lines;
+  if (c.true_model.empty() && c.robot_preset != "tx200") {
+    throw std::invalid_argument(fmt::format(
+        "{}: robot.preset = \"{}\" needs robot.true_model = \"<model file>.json\" (the simulated "
+        "calibration scenarios are of the TX200)",
+        at("robot.preset"), c.robot_preset));
+  }
+  if (!c.true_model.empty()) {
+    c.true_model_file = loadRobotModelFile(
+        c.true_model, directoryOf(root.at_path("robot.true_model").node(), path), c.robot_preset,
+        at("robot.true_model"));
+  }
+  const toml::array* tables = root.get_as<toml::array>("group");
+  for (std::size_t i = 0; i < c.groups.size(); ++i) {
+    GroupConfig& g = c.groups[i];
+    const std::string label = fmt::format("group[{}]", i);
+    if (!g.model.empty()) {
+      if (lines.count(label + ".method")) {
+        throw std::invalid_argument(fmt::format(
+            "{}: give either method or model (line {}), not both", at(label + ".method"),
+            lines.at(label + ".model")));
+      }
+      const toml::table* t = tables && i < tables->size() ? tables->get(i)->as_table() : nullptr;
+      g.model_file = loadRobotModelFile(g.model, directoryOf(t ? t->get("model") : nullptr, path),
+                                        c.robot_preset, at(label + ".model"));
+    } else if (c.true_model_file && g.method != kMethodNone && g.method != kMethodTrueGeometry) {
+      throw std::invalid_argument(fmt::format(
+          "{}: method '{}' identifies from simulated tracker data, which robot.true_model does "
+          "not have: give model = \"<model file>.json\" instead",
+          at(label + ".method"), g.method));
+    }
+  }
+}
+
 }  // namespace
 
 std::uint64_t derivedSeed(std::uint64_t base, std::uint64_t offset, const std::string& what) {
@@ -106,9 +153,10 @@ ExperimentConfig loadExperimentConfig(const toml::table& root, const std::string
       }
     }
   }
-  if (c.groups.front().method != kMethodNone) {
+  if (!c.groups.front().baseline()) {
     throw std::invalid_argument(path + ": the first [[group]] must be BC (method = \"none\")");
   }
+  checkRobotKeys(root, path, at, c);
   c.removal.surface.max_grid_pixels = max_grid_pixels;
   checkSimulateConfig(c.removal, path);
   const double part_d = c.removal.surface.part_diameter_m;
@@ -245,30 +293,49 @@ std::string groupTag(const ExperimentSetup& s, std::size_t index) {
 ExperimentSetup prepareExperiment(const ExperimentConfig& input, const RunOptions& run,
                                   const ProgressFn& progress) {
   ExperimentConfig c = effectiveConfig(input, run);
-  if (progress) {
-    progress(fmt::format("Experiment {}: calibration scenario {} ({} poses)", c.id, c.scenario,
-                         c.calibration_poses));
+  const toolpath::Placement placement = defaultPlacement(c.robot_preset);
+  calibration::PaperScenario scenario;
+  std::shared_ptr<const calibration::IdentificationProblem> problem;
+  std::optional<double> bc_rmse;
+  kinematics::RobotModel controller;
+  kinematics::PerturbedRobot truth;
+  if (c.true_model_file) {
+    // The real robot from a model file (robot_setup.hpp: world = its identified base).
+    const RobotModelFile& file = *c.true_model_file;
+    if (progress) {
+      progress(fmt::format("Experiment {}: true robot {} ({}, {})", c.id, file.path, file.robot,
+                           file.term_set));
+    }
+    controller = kinematics::robotByName(c.robot_preset);
+    controller.flange_T_tool = placement.flange_T_tool;
+    truth = robotFromModelFile(file, worldTTracker(file), calibrationTarget(file), placement);
+  } else {
+    if (progress) {
+      progress(fmt::format("Experiment {}: calibration scenario {} ({} poses)", c.id, c.scenario,
+                           c.calibration_poses));
+    }
+    // The true robot and one protocol case of tracker measurements.
+    scenario = buildScenario(c, placement);
+    problem = buildProblem(c, scenario);
+    bc_rmse = problem->testRmse(Eigen::VectorXd::Zero(problem->numParameters()));
+    // Robot and tool: the controller (nominal) and the true robot both carry the smoothing tool.
+    controller =
+        toolpath::mountTool(scenario.nominal, scenario.flange_T_smr, placement.flange_T_tool);
+    truth = scenario.truth;
+    truth.geometric = toolpath::mountTool(scenario.truth.geometric, scenario.flange_T_smr,
+                                          placement.flange_T_tool);
   }
-  // The true robot and one protocol case of tracker measurements.
-  const toolpath::Placement placement;
-  calibration::PaperScenario scenario = buildScenario(c, placement);
-  std::shared_ptr<const calibration::IdentificationProblem> problem = buildProblem(c, scenario);
-  const double bc_rmse = problem->testRmse(Eigen::VectorXd::Zero(problem->numParameters()));
-  // Robot and tool: the controller (nominal) and the true robot both carry the smoothing tool.
-  kinematics::RobotModel controller =
-      toolpath::mountTool(scenario.nominal, scenario.flange_T_smr, placement.flange_T_tool);
-  kinematics::PerturbedRobot truth = scenario.truth;
-  truth.geometric =
-      toolpath::mountTool(scenario.truth.geometric, scenario.flange_T_smr, placement.flange_T_tool);
   toolpath::Path path = buildPath(c);
   // The paper's metrology; the PSD of the band-passed surface, no window (the report's Figs 13/16/19).
   metrology::EvaluateOptions evaluation =
       paperMetrology(std::array<double, 2>{c.band_min_mm, c.band_max_mm},
                      metrology::ApertureSpec::fraction(c.aperture_fraction),
                      metrology::PsdSource::kEvaluated, metrology::PsdOptions{});
-  return ExperimentSetup{std::move(c),          std::move(scenario), std::move(problem), bc_rmse,
-                         placement,             std::move(controller), std::move(truth),
-                         std::move(path),       std::move(evaluation)};
+  toolpath::ExecutionOptions execution = defaultExecutionOptions(c.robot_preset);
+  return ExperimentSetup{std::move(c),         std::move(scenario),   std::move(problem),
+                         bc_rmse,              placement,             std::move(controller),
+                         std::move(truth),     std::move(path),       std::move(evaluation),
+                         std::move(execution)};
 }
 
 GroupResult executeGroup(const ExperimentSetup& s, std::size_t index, const ProgressFn& progress) {
@@ -280,13 +347,26 @@ GroupResult executeGroup(const ExperimentSetup& s, std::size_t index, const Prog
     if (progress) progress(tag + ": " + text);
   };
   // Identified model of the group's method, expressed in the world frame.
-  std::optional<kinematics::RobotModel> identified;
-  if (g.config.method == kMethodNone) {
+  std::optional<kinematics::PerturbedRobot> identified;
+  if (g.config.model_file) {
+    // A model file (robot_setup.hpp): in the true model's world frame and against its
+    // reflector, or without a true model its own. No test RMSE: nothing simulated to test on.
+    const RobotModelFile& file = *g.config.model_file;
+    const RobotModelFile& frame = c.true_model_file ? *c.true_model_file : file;
+    say(fmt::format("compensating with {} ({})", file.path, file.term_set));
+    identified = robotFromModelFile(file, worldTTracker(frame), calibrationTarget(frame), s.placement);
+  } else if (g.config.method == kMethodNone) {
     g.calibration_test_rmse_m = s.calibration_bc_rmse_m;
   } else if (g.config.method == kMethodTrueGeometry) {
     g.calibration_test_rmse_m = 0.0;  // no identification: the model is the truth
-    identified = s.truth.geometric;
+    identified = kinematics::exactRobot(s.truth.geometric);
   } else {
+    if (!s.problem) {
+      throw std::invalid_argument(fmt::format(
+          "group {}: method '{}' needs simulated tracker data; under robot.true_model there is "
+          "none: give model = \"<model file>.json\" instead",
+          g.config.name, g.config.method));
+    }
     say("identifying with " + g.config.method);
     calibration::IdentifierOptions io = calibration::defaultOptions(g.config.method);
     const std::uint64_t seed = derivedSeed(c.scenario_seed, index, "identifier seed of group " + g.config.name);
@@ -298,13 +378,15 @@ GroupResult executeGroup(const ExperimentSetup& s, std::size_t index, const Prog
     g.identify_time_s = summary.time_s;
     kinematics::RobotModel m = s.problem->model(x).identified;
     m.world_T_base = s.scenario.world_T_tracker * m.world_T_base;  // tracker frame → world
-    identified = toolpath::mountTool(m, s.scenario.flange_T_smr, s.placement.flange_T_tool);
+    identified = kinematics::exactRobot(
+        toolpath::mountTool(m, s.scenario.flange_T_smr, s.placement.flange_T_tool));
   }
   say(fmt::format("executing {} dwell points{}", s.path.points.size(),
                   identified ? " (compensated)" : " (before compensation)"));
   g.execution = identified ? toolpath::executeCompensatedPath(s.path, s.placement, s.controller,
-                                                               *identified, s.truth)
-                            : toolpath::executePath(s.path, s.placement, s.controller, s.truth);
+                                                               *identified, s.truth, s.execution)
+                            : toolpath::executePath(s.path, s.placement, s.controller, s.truth,
+                                                    s.execution);
   g.identified = std::move(identified);
   g.path = s.path;
   g.path_errors = toolpath::pathErrorStatistics(s.path, g.execution);
@@ -318,9 +400,9 @@ GroupResult referencedGroup(const ExperimentSetup& s, const GroupResult& nominal
   GroupResult g = nominal;
   g.height_reference = reference;
   if (reference == toolpath::HeightReference::kNominal) return g;
-  const kinematics::RobotModel* model = g.identified ? &*g.identified : nullptr;
+  const kinematics::PerturbedRobot* model = g.identified ? &*g.identified : nullptr;
   g.touch_off = toolpath::touchOff(s.config.asphere, s.config.touch_off_xy_m, s.path, g.execution,
-                                   s.placement, s.controller, model, s.truth, {},
+                                   s.placement, s.controller, model, s.truth, s.execution,
                                    s.config.path + ": process.touch_off_x_mm, touch_off_y_mm");
   toolpath::applyTouchOff(g.touch_off->normal_error_m, &g.execution);
   g.path_errors = toolpath::pathErrorStatistics(s.path, g.execution);

@@ -7,8 +7,10 @@
 // Configs: experiments/configs/exp{1,2,3}.toml (format in experiments/README.md). Every key is an
 // entry of the key registry (config_keys.hpp), which parses both this config and the one of
 // `smoothsim simulate`: the removal sections ([surface], [tool], [process], [path], [engine])
-// fill `removal`; [experiment], [calibration], [metrology], [quick] and the [[group]] list the
-// fields below; [fit] is the record `experiment fit` writes.
+// fill `removal`; [experiment], [robot], [calibration], [metrology], [quick] and the [[group]]
+// list the fields below; [fit] is the record `experiment fit` writes. [robot] (robot_setup.hpp):
+// the nominal preset and, optionally, the real robot from a model file of `smoothsim calibrate`;
+// a group may compensate with a model file instead of an identified method.
 
 #include <cstdint>
 #include <functional>
@@ -20,6 +22,7 @@
 
 #include "calibration/problem.hpp"
 #include "calibration/scenario.hpp"
+#include "experiments/lib/robot_setup.hpp"
 #include "experiments/lib/simulate_config.hpp"
 #include "kinematics/perturbed_robot.hpp"
 #include "metrology/evaluate.hpp"
@@ -45,9 +48,15 @@ struct GroupConfig {
                        ///< `toolpath --group` finds it through groups.hpp
   std::string method = "none";  ///< identifier (calibration::methodNames()), "none" (BC) or
                                 ///< "true-geometry" (groups.hpp)
+  /// [[group]] model: a model file (calibrate's) to compensate with instead of `method` (which
+  /// the group then must not give); "" (default): none. Relative: the config's directory.
+  std::string model;
+  std::optional<RobotModelFile> model_file;  ///< `model` as read by loadExperimentConfig
   std::uint64_t surface_seed = 1;  ///< seed of this group's initial-surface background (own
                                    ///< part); the config's default is 1 + the group's index
   PaperValues paper;
+  /// BC: no compensation (method "none" and no model file).
+  [[nodiscard]] bool baseline() const { return method == "none" && model.empty(); }
 };
 
 struct ExperimentConfig {
@@ -63,6 +72,12 @@ struct ExperimentConfig {
   // part frame, on the part (default the part centre).
   toolpath::HeightReference height_reference = toolpath::HeightReference::kNominal;
   Eigen::Vector2d touch_off_xy_m = Eigen::Vector2d::Zero();  ///< [m]
+  // [robot] (robot_setup.hpp): the controller's nominal robot (kinematics::robotByName) and the
+  // real robot: "" (default) the simulated calibration scenario's, else a model file of
+  // `smoothsim calibrate` (relative: the config's directory), read into true_model_file.
+  std::string robot_preset = "tx200";
+  std::string true_model;
+  std::optional<RobotModelFile> true_model_file;
   // [calibration]
   std::string scenario = "paper_tx200";
   std::uint64_t scenario_seed = calibration::ScenarioOptions{}.seed;
@@ -128,11 +143,15 @@ struct BudgetOutcome {
 /// Everything one group produced.
 struct GroupResult {
   GroupConfig config;
-  double calibration_test_rmse_m = 0.0;   ///< of the identified model (BC: the nominal)
+  /// Of the identified model on the scenario's test poses (BC: the nominal; TRUTH: 0). None (not
+  /// applicable) for a model-file group and for every group under a true_model: no simulated
+  /// tracker measurements of that robot exist to test on (the file's own fit record has its RMSE).
+  std::optional<double> calibration_test_rmse_m;
   std::string calibration_summary;        ///< BriefReport of the identifier (BC: empty)
   double identify_time_s = 0.0;           ///< of the identifier (BC, TRUTH: 0)
-  /// The compensation model (world frame, carrying the tool); none for BC.
-  std::optional<kinematics::RobotModel> identified;
+  /// The compensation model (world frame, carrying the tool; a model file's joint terms as
+  /// joint_deflection); none for BC.
+  std::optional<kinematics::PerturbedRobot> identified;
   toolpath::Path path;
   toolpath::Execution execution;          ///< every dwell point: target, commanded, actual, q
                                           ///< (error: after the touch-off, if any)
@@ -152,7 +171,8 @@ struct GroupResult {
 struct ExperimentResult {
   ExperimentConfig config;  ///< as used (after --quick / --seed)
   std::uint64_t scenario_seed = 0;
-  double calibration_bc_rmse_m = 0.0;  ///< nominal model on the test poses
+  /// Nominal model on the test poses; none under a true_model (no tracker measurements).
+  std::optional<double> calibration_bc_rmse_m;
   std::vector<GroupResult> groups;
   double time_s = 0.0;
 };
@@ -169,20 +189,26 @@ ExperimentConfig effectiveConfig(const ExperimentConfig& config, const RunOption
 
 /// What every group of one experiment shares: the calibration scenario and its problem, the
 /// controller (nominal) and true robot carrying the tool, the raster path and the metrology
-/// settings. Built once per experiment (runExperiment, the fit).
+/// settings. Built once per experiment (runExperiment, the fit). Under a [robot] true_model
+/// (robot_setup.hpp) the truth is the model file's robot, the controller robot.preset's nominal
+/// at the world origin, and there is no scenario (default-constructed) and no problem (null).
 struct ExperimentSetup {
   ExperimentConfig config;  ///< effective (after --quick / --seed)
-  calibration::PaperScenario scenario;
+  calibration::PaperScenario scenario;  ///< empty under a true_model
   /// Train: the first train_fraction of the poses (every reflector); test: the rest, first
   /// reflector only. A CalibrationProblem with one reflector (the paper's), else an
   /// IdentificationProblem that also identifies the second reflector's centre.
   std::shared_ptr<const calibration::IdentificationProblem> problem;
-  double calibration_bc_rmse_m = 0.0;  ///< nominal model on the test poses
+  /// Nominal model on the test poses; none under a true_model (no tracker measurements).
+  std::optional<double> calibration_bc_rmse_m;
   toolpath::Placement placement;
   kinematics::RobotModel controller;   ///< nominal robot + tool (what the controller believes)
   kinematics::PerturbedRobot truth;    ///< true robot + tool
   toolpath::Path path;
   metrology::EvaluateOptions evaluation;
+  /// Every execution's and touch-off's options: robot.preset's IK reference posture
+  /// (defaultExecutionOptions).
+  toolpath::ExecutionOptions execution;
 };
 
 ExperimentSetup prepareExperiment(const ExperimentConfig& config, const RunOptions& options,

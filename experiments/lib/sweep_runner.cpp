@@ -297,14 +297,16 @@ json runSweepCase(const SweepSpec& spec, const SweepCase& c) {
     json row{{"group", g.config.name},
              {"method", g.config.method},
              {"surface_seed", g.config.surface_seed},
-             {"calibration_test_rmse_mm", g.calibration_test_rmse_m * 1e3},
+             {"calibration_test_rmse_mm", g.calibration_test_rmse_m
+                                              ? json(*g.calibration_test_rmse_m * 1e3)
+                                              : json(nullptr)},
              {"path_en_rms_mm", g.path_errors.en_rms_m * 1e3},
              {"initial_pv_nm", g.initial_eval.statistics.pv_m * 1e9},
              {"initial_rms_nm", g.initial_eval.statistics.rms_m * 1e9},
              {"final_pv_nm", g.final_eval.statistics.pv_m * 1e9},
              {"final_rms_nm", g.final_eval.statistics.rms_m * 1e9},
              {"time_s", secondsSince(tg)}};
-    if (!bc && g.config.method == "none") bc = row;
+    if (!bc && g.config.baseline()) bc = row;
     groups.push_back(std::move(row));
   }
   // (BC − group)/BC of the same case, as summary.json's reduction_vs_bc; null without BC.
