@@ -189,13 +189,24 @@ TEST_CASE("robot: a compliant truth compensated with its geometry alone keeps th
       tmp.dir, "exp.toml", {{"preset", "irb120"}, {"true_model", "full.json"}},
       {{"BC", "", ""}, {"GEO", "", "geometric.json"}, {"FULL", "", "full.json"}});
   const ExperimentSetup setup = prepareExperiment(loadExperimentConfig(config), {});
-  const GroupResult bc = executeGroup(setup, 0);
   const GroupResult geo = executeGroup(setup, 1);
   const GroupResult full = executeGroup(setup, 2);
   REQUIRE(geo.execution.summary.n_failed == 0);
-  CHECK(geo.path_errors.position_rms_m > 1e-6);  // the compliance and gain terms remain
-  CHECK(geo.path_errors.position_rms_m < bc.path_errors.position_rms_m);
+  CHECK(geo.path_errors.position_rms_m > 1e-5);  // the compliance and gain terms remain
   CHECK(full.path_errors.position_rms_m < 1e-12);
+  // What remains is exactly the joint terms: FK_full(q) − FK_geometric(q) at the executed q
+  // (up to the controller's IK reproducing the model's q*, ~1e-12 rad).
+  const kin::PerturbedRobot geometric = *geo.identified;
+  const kin::Pose world_T_part = toolpath::worldTPart(setup.controller, setup.placement);
+  double worst = 0.0;
+  for (std::size_t i = 0; i < geo.execution.points.size(); ++i) {
+    const toolpath::ExecutedPoint& e = geo.execution.points[i];
+    const Eigen::Vector3d expected =
+        kin::toolPose(setup.truth, e.q).translation() - kin::toolPose(geometric, e.q).translation();
+    const Eigen::Vector3d err = worldError(setup.path.points[i], world_T_part, e.error);
+    worst = std::max(worst, (err - expected).cwiseAbs().maxCoeff());
+  }
+  CHECK(worst < 1e-10);
 }
 
 TEST_CASE("robot: bad [robot] and group model keys are one-line errors naming the key",
