@@ -93,9 +93,10 @@ void checkRobotKeys(const toml::table& root, const std::string& path, const At& 
     const std::string label = fmt::format("group[{}]", i);
     if (!g.model.empty()) {
       if (lines.count(label + ".method")) {
+        const auto model_line = lines.find(label + ".model");
         throw std::invalid_argument(fmt::format(
-            "{}: give either method or model (line {}), not both", at(label + ".method"),
-            lines.at(label + ".model")));
+            "{}: give either method or model{}, not both", at(label + ".method"),
+            model_line == lines.end() ? "" : fmt::format(" (line {})", model_line->second)));
       }
       const toml::table* t = tables && i < tables->size() ? tables->get(i)->as_table() : nullptr;
       g.model_file = loadRobotModelFile(g.model, directoryOf(t ? t->get("model") : nullptr, path),
