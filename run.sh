@@ -131,7 +131,8 @@ run_fuzz() {
 
 # The main job: Experiments I-III end to end at default fidelity into out/experiments (summary.json,
 # experiments.h5, report/index.html); the command prints our table beside the paper's and the
-# report's path. Then the calibration comparison (paper Fig 4-6, Table 4) into out/calibration.
+# report's path. Then the calibration comparison (paper Fig 4-6, Table 4) into out/calibration,
+# and the example from real inputs only (experiments/configs/irb120_measured.toml) into out/irb120.
 run_experiments() {
   local bin="$BUILD_DIR/bin/smoothsim" start=$SECONDS
   mkdir -p out
@@ -139,6 +140,9 @@ run_experiments() {
   "$bin" experiment run all --height-reference both --force --out out/experiments   # reruns replace the outputs
   log "calibration comparison -> out/calibration"
   "$bin" experiment calibration --force --out out/calibration
+  log "real inputs only: IRB120 from FARO data, the MetroPro map as the start surface -> out/irb120"
+  "$bin" experiment run --config experiments/configs/irb120_measured.toml --height-reference both \
+    --force --out out/irb120
   log "done in $((SECONDS - start)) s; open out/experiments/report/index.html"
 }
 

@@ -150,6 +150,11 @@ ConfigKey custom(std::string section, std::string name, KeyKind kind,
   return k;
 }
 
+/// A key whose default is set by a preset key before it (no default of its own: keyDefault null).
+ConfigKey presetDefault(ConfigKey k) {
+  k.optional = true;
+  return k;
+}
 /// A string key naming a file (ConfigKey::file_path: relative to the file it is written in).
 ConfigKey filePath(ConfigKey k) {
   k.file_path = true;
@@ -218,6 +223,10 @@ std::vector<ConfigKey> buildConfigKeys() {
             c.asphere_id = std::get<std::string>(v);
             c.asphere = toolpath::experimentAsphere(c.asphere_id);
           }),
+      // The part's clear aperture (the asphere's and the surface's part_diameter_mm): default
+      // the preset asphere's (I 150, II 140, III 80 mm); a smaller part on the same asphere.
+      presetDefault(number<Exp>("experiment", "aperture_diameter_mm", 1e-3, openClosed(0, 2000),
+                                SMOOTHSIM_KEY_FIELD(asphere.aperture_diameter_m))),
       enumeration<Exp>("experiment", "surface_sense",
                        std::vector<std::pair<std::string, toolpath::SurfaceSense>>{
                            {"concave", toolpath::SurfaceSense::kConcave},

@@ -72,7 +72,8 @@ struct ConfigKey {
   std::vector<std::string> choices;  ///< enum keys: the allowed names
   std::string field;                 ///< the field it sets, in its struct: "options.tool.pad_diameter_m"
   bool required = false;             ///< no default: the file must give it
-  bool optional = false;             ///< may stay unset (null), e.g. a paper value not given
+  bool optional = false;             ///< may stay unset (null), e.g. a paper value not given, or
+                                     ///< its default is a preset's (keyDefault: null)
   /// Other spellings accepted for the same key ("process.pitch_mm" for path.pitch_mm).
   std::vector<std::string> aliases;
   /// Under --quick the key takes this [quick] key's value ("quick.step_mm"); a sweep of the key

@@ -217,6 +217,37 @@ TEST_CASE("experiment run --realisations 1 --height-reference both is the plain 
   fs::remove_all(out);
 }
 
+TEST_CASE("the real-inputs example (IRB120 from FARO data, MetroPro start surface) runs") {
+  const fs::path out = fs::temp_directory_path() / "smoothsim_irb120_example_test";
+  fs::remove_all(out);
+  runCli({"experiment", "run", "--config", kConfigs + "/irb120_measured.toml", "--quiet",
+          "--height-reference", "both", "--out", out.string()});
+  const nlohmann::json j = readJson(out / "summary.json");
+  REQUIRE(j["experiments"].size() == 2);
+  for (const auto& e : j["experiments"]) {
+    INFO(e["height_reference"]);
+    CHECK(e["true_model"]["robot"] == "irb120");
+    CHECK(e["true_model"]["terms"] == "geometric+compliance+gain");
+    const auto& s = e["start_surface"];
+    CHECK(s["format"] == "MetroPro .dat");
+    CHECK(s["resample_method"] == "area");  // 0.25 mm over 0.118 mm map pixels
+    // The map's dropouts inside the Φ38.4 clear aperture are filled, and few.
+    CHECK(s["filled_in_clear_aperture_px"].get<double>() <=
+          0.05 * s["clear_aperture_px"].get<double>());
+    REQUIRE(e["groups"].size() == 3);
+    // Every group starts from the same measured part.
+    CHECK(e["groups"][1]["initial_rms_nm"] == e["groups"][0]["initial_rms_nm"]);
+    CHECK(e["groups"][2]["initial_rms_nm"] == e["groups"][0]["initial_rms_nm"]);
+    // Compensated with the true model itself: no path error.
+    CHECK(e["groups"][2]["model_terms"] == "geometric+compliance+gain");
+    CHECK(e["groups"][2]["path_en_rms_mm"].get<double>() < 1e-9);
+    CHECK(e["groups"][2]["path_position_rms_mm"].get<double>() < 1e-9);
+    // Without compensation the real IRB120 misses by a fraction of a mm to mm.
+    CHECK(e["groups"][0]["path_position_rms_mm"].get<double>() > 0.1);
+  }
+  fs::remove_all(out);
+}
+
 TEST_CASE("check fails and lists a moved metric; a missing group is reported") {
   nlohmann::json base = {{"experiments",
                           {{{"id", "I"},
