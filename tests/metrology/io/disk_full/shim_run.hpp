@@ -60,8 +60,8 @@ inline long long totalBytes(const std::filesystem::path& dir) {
   return total;
 }
 
-/// A complete file, against the reference run's `reference`: HDF5 (object timestamps differ)
-/// the same size and readable; JSON (times differ) parses; HTML (times differ) the same size and
+/// A complete file, against the reference run's `reference`: HDF5 (object timestamps and the
+/// embedded summary's timings differ) the same size within 4 KiB and readable; JSON (times differ) parses; HTML (times differ) the same size and
 /// closed by </html>; PNG (a timing chart differs) closed by its IEND chunk; CSV (a time column)
 /// as many lines, the last one ended; anything else (GSF) byte-identical.
 inline void checkComplete(const std::filesystem::path& file,
@@ -70,7 +70,11 @@ inline void checkComplete(const std::filesystem::path& file,
   REQUIRE(std::filesystem::exists(reference));
   const std::string ext = file.extension().string();
   if (ext == ".h5") {
-    CHECK(std::filesystem::file_size(file) == std::filesystem::file_size(reference));
+    // The same size up to the embedded summary text (experiments.h5's summary_json attribute
+    // holds timings whose shortest round-trip digits vary run to run: ~1 kB seen).
+    const auto size = static_cast<long long>(std::filesystem::file_size(file));
+    const auto want = static_cast<long long>(std::filesystem::file_size(reference));
+    CHECK(std::abs(size - want) <= 4096);
     CHECK_NOTHROW(smoothsim::io::h5::File::openReadOnly(file));
   } else if (ext == ".json") {
     CHECK(nlohmann::json::accept(readText(file)));
