@@ -38,29 +38,29 @@ double secondsSince(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-/// `root` with the keys of a stored fit ([fit.<reference>] parameters = ["section.key", ...],
-/// fitted_values = [...]) set to their fitted values.
-toml::table withFittedValues(const toml::table& root, const toml::table& fit,
-                             const std::string& path) {
+/// `config` with the keys of a stored fit ([fit.<reference>] parameters = ["section.key", ...],
+/// fitted_values = [...]) set to their fitted values, each checked against its key's range. Set
+/// on the parsed config, not by re-parsing a copied table: a copy of a TOML node loses its
+/// source, which a relative file key needs.
+ExperimentConfig withFittedValues(const ExperimentConfig& config, const toml::table& fit,
+                                  const std::string& where) {
   const toml::array* keys = fit.get_as<toml::array>("parameters");
   const toml::array* values = fit.get_as<toml::array>("fitted_values");
   if (!keys || !values || keys->size() != values->size()) {
-    throw std::invalid_argument(fmt::format(
-        "{}: a [fit.<reference>] table needs parameters and fitted_values of the same length",
-        path));
+    throw std::invalid_argument(
+        where + ": needs parameters and fitted_values of the same length");
   }
-  toml::table out = root;
+  ExperimentConfig out = config;
   for (std::size_t i = 0; i < keys->size(); ++i) {
-    const auto key = (*keys)[i].value<std::string>();
-    const auto value = (*values)[i].value<double>();
-    const std::size_t dot = key ? key->find('.') : std::string::npos;
-    if (!value || dot == std::string::npos) {
+    const auto name = (*keys)[i].value<std::string>();
+    const toml::node* value = values->get(i);
+    const ConfigKey* key = name ? findConfigKey(*name) : nullptr;
+    if (!key || !key->fit || !value || !value->is_number()) {
       throw std::invalid_argument(fmt::format(
-          "{}: [fit] entry {}: expected \"section.key\" and a number", path, i));
+          "{}: entry {}: expected a fit parameter \"section.key\" (experiment fit --help) and a "
+          "number", where, i));
     }
-    toml::table* section = out.get_as<toml::table>(key->substr(0, dot));
-    if (!section) section = out.insert(key->substr(0, dot), toml::table{}).first->second.as_table();
-    section->insert_or_assign(key->substr(dot + 1), *value);
+    setKeyValue(*key, out, checkedKeyValue(*key, *value, fmt::format("{}: {}", where, *name)));
   }
   return out;
 }
@@ -203,8 +203,7 @@ ExperimentConfig loadExperimentConfig(const toml::table& root, const std::string
       flatten(*sub, std::string(k.str()) + ".");
       flat.erase(k.str());
       if (reference != c.height_reference) {
-        ExperimentConfig fitted;
-        parseConfigKeys(withFittedValues(root, *sub, path), path + " [" + where + "]", fitted);
+        const ExperimentConfig fitted = withFittedValues(c, *sub, where);
         checkSimulateConfig(fitted.removal, path);
         c.removal_fitted[reference] = fitted.removal.options;
       }

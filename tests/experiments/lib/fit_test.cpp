@@ -111,7 +111,8 @@ TEST_CASE("fit: the result is written into the config, comments kept, [fit] repl
   };
   CHECK(tables(twice, "\n[fit.nominal]") == 1);
   CHECK(tables(twice, "\n[fit]") == 0);
-  CHECK(c.removal_fitted.empty());  // the nominal fit is the config's own: its key lines
+  // The nominal fit is the config's own (its key lines): no separate options for it.
+  CHECK(c.removal_fitted.count(smoothsim::toolpath::HeightReference::kNominal) == 0);
 
   // A touch-off fit goes into [fit.touch_off] only; a run under touch_off uses its values.
   FitResult touch = fit;
