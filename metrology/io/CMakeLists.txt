@@ -6,6 +6,6 @@ pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
 
 smoothsim_module(NAME metrology_io
   SOURCES binary_reader.cpp metropro.cpp datx.cpp gsf.cpp surface_h5.cpp xyz.cpp read_surface.cpp
-          png_file.cpp map_png.cpp figure_style.cpp figure_csv.cpp plot.cpp psd_csv.cpp
+          png_file.cpp map_png.cpp figure_style.cpp figure_csv.cpp plot.cpp heat_map.cpp psd_csv.cpp
   PUBLIC_DEPS smoothsim::metrology smoothsim::common_io
   PRIVATE_DEPS ${OpenCV_LIBS} PkgConfig::PLPLOT fmt::fmt)
