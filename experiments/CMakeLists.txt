@@ -16,6 +16,7 @@ find_package(Threads REQUIRED)
 
 smoothsim_module(NAME experiments
   SOURCES lib/config_keys.cpp lib/config_key_table.cpp lib/simulate_config.cpp lib/pipeline.cpp
+          lib/run_experiments.cpp
           lib/fit.cpp lib/sweep.cpp lib/sweep_runner.cpp lib/utc_now.cpp lib/groups.cpp
           lib/realisations.cpp lib/paper_metrology.cpp lib/parameter_table.cpp lib/budget.cpp
           lib/start_surface.cpp lib/path_file.cpp lib/part_placement.cpp lib/robot_setup.cpp

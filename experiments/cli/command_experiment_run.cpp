@@ -22,6 +22,7 @@
 #include "experiments/io/summary.hpp"
 #include "experiments/lib/pipeline.hpp"
 #include "common/io/atomic_file.hpp"
+#include "common/parallel_for.hpp"
 
 namespace smoothsim::cli {
 using namespace smoothsim::experiments;  // the library this command drives
@@ -38,7 +39,7 @@ struct RunArgs {
   bool force = false;
   std::optional<std::uint64_t> seed;  // replaces every seed when given
   int realisations = 0;               // --realisations N (0: not given, a plain run)
-  int threads = 1;                    // with --realisations
+  int threads = 0;                    // --threads; 0: not given (every core)
   std::uint64_t max_grid_pixels = removal::kDefaultMaxGridPixels;
   std::string height_reference;       // nominal, touch_off or both; empty: each config's own
   bool budget = false;
@@ -77,11 +78,8 @@ void runCommand(const RunArgs& a) {
       configs.push_back(loadExperimentConfig(f, a.max_grid_pixels));  // fail early
     }
     output = std::make_unique<OutputDirectory>(a.out_dir, a.force);  // locked for the run
-    for (const ExperimentConfig& c : configs) {
-      const auto under = runExperimentUnder(
-          c, run, chosen.empty() ? std::vector{c.height_reference} : chosen, progress);
-      results.insert(results.end(), under.begin(), under.end());
-    }
+    results = runExperiments(configs, run, chosen, a.threads > 0 ? a.threads : hardwareThreads(),
+                             progress);
     summary = summaryJson(results, a.quick);
   }
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include "common/parallel_for.hpp"
 #include "experiments/io/realisation_store.hpp"
 #include "experiments/io/summary.hpp"
 #include "experiments/lib/realisations.hpp"
@@ -16,7 +17,7 @@ namespace smoothsim::cli {
 using namespace smoothsim::experiments;  // the library this command drives
 
 void addRealisationOptions(CLI::App* cmd, int& realisations, int& threads) {
-  CLI::Option* option = cmd->add_option("--realisations", realisations,
+  cmd->add_option("--realisations", realisations,
                   "Run each experiment for N realisations (robot and parts; realisation 0 = the "
                   "plain run, r >= 1 with seed base + 1000 r) through the sweep runner (--threads, "
                   "mpirun, resume into the same --out with --force) and report mean, std and 95 % "
@@ -33,8 +34,12 @@ void addRealisationOptions(CLI::App* cmd, int& realisations, int& threads) {
           },
           "INT in 1.." + std::to_string(kMaxRealisations)));
   cmd->add_option("--threads", threads,
-                  "With --realisations: worker threads per process (MPI rank), >= 1 (default 1)")
-      ->needs(option);
+                  "Worker threads (per MPI rank with --realisations), 1..1024 (default: every core, " +
+                      std::to_string(hardwareThreads()) +
+                      " here; 1 per rank under mpirun). A plain run runs its groups, height "
+                      "references and budget variants on them, --realisations its realisations; "
+                      "the results do not depend on it")
+      ->check(CLI::Range(1, 1024));
 }
 
 std::optional<std::vector<ExperimentResult>> runWithRealisations(
@@ -63,7 +68,7 @@ std::optional<std::vector<ExperimentResult>> runWithRealisations(
     }
   };
   SweepRunOptions options;
-  options.threads = a.threads;
+  options.threads = a.threads > 0 ? a.threads : (mpi.size() > 1 ? 1 : hardwareThreads());
   if (mpi.rank() != 0) {
     if (!mpi.broadcast(false)) return std::nullopt;  // rank 0 stopped first (it says why)
     try {
@@ -76,7 +81,6 @@ std::optional<std::vector<ExperimentResult>> runWithRealisations(
     return std::nullopt;
   }
   try {
-    if (a.threads < 1) throw UsageError(fmt::format("--threads {}: expected >= 1", a.threads));
     load();
     *output = std::make_unique<OutputDirectory>(a.out_dir, a.force);  // locked for the run
   } catch (...) {
@@ -93,7 +97,7 @@ std::optional<std::vector<ExperimentResult>> runWithRealisations(
   for (std::size_t e = 0; e < blocks.size(); ++e) (*summary)["experiments"][e]["realisations"] = blocks[e];
   if (options.log) {
     options.log(fmt::format("{} realisations ({} stored ones reused) in {:.1f} s on {} rank(s) x {} thread(s)",
-                            done.records.size(), done.reused, done.wall_s, mpi.size(), a.threads));
+                            done.records.size(), done.reused, done.wall_s, mpi.size(), options.threads));
   }
   return std::move(done.plain);
 }

@@ -15,13 +15,14 @@
 
 namespace smoothsim::cli {
 
-/// Adds --realisations (an integer 1..kMaxRealisations) and --threads (needs --realisations).
+/// Adds --realisations (an integer 1..kMaxRealisations) and --threads (>= 1; not given: 0).
 void addRealisationOptions(CLI::App* cmd, int& realisations, int& threads);
 
 /// What the realisations run takes from the command line.
 struct RealisationArgs {
   int realisations = 1;  ///< N >= 1
-  int threads = 1;       ///< worker threads per process (rank), >= 1
+  int threads = 0;       ///< worker threads per process (rank), >= 1; 0: every core (1 per rank
+                         ///< under mpirun)
   bool quiet = false;    ///< no progress lines
   bool force = false;    ///< write into an existing --out (and reuse its stored realisations)
   std::string out_dir;

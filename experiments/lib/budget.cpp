@@ -39,20 +39,26 @@ std::pair<std::vector<std::pair<std::string, double>>, double> effects(const Gro
 
 }  // namespace
 
+BudgetOutcome budgetOutcome(const ExperimentSetup& setup, const removal::SimulationOptions& options,
+                            const GroupResult& group, const toolpath::BudgetVariant& v,
+                            const ProgressFn& progress) {
+  if (progress) {
+    progress(fmt::format("Experiment {} group {}: error budget, {}", setup.config.id,
+                         group.config.name, v.name));
+  }
+  GroupResult variant;
+  variant.config = group.config;
+  variant.errors = pathErrors(toolpath::withoutComponents(group.path, group.execution, v.removed));
+  smoothGroup(setup, options, &variant);
+  return {std::string(v.name), variant.final_eval.statistics.pv_m,
+          variant.final_eval.statistics.rms_m};
+}
+
 void runBudget(const ExperimentSetup& setup, const removal::SimulationOptions& options,
                GroupResult* group, const ProgressFn& progress) {
   group->budget.clear();
   for (const toolpath::BudgetVariant& v : toolpath::budgetVariants()) {
-    if (progress) {
-      progress(fmt::format("Experiment {} group {}: error budget, {}", setup.config.id,
-                           group->config.name, v.name));
-    }
-    GroupResult variant;
-    variant.config = group->config;
-    variant.errors = pathErrors(toolpath::withoutComponents(group->path, group->execution, v.removed));
-    smoothGroup(setup, options, &variant);
-    group->budget.push_back({std::string(v.name), variant.final_eval.statistics.pv_m,
-                             variant.final_eval.statistics.rms_m});
+    group->budget.push_back(budgetOutcome(setup, options, *group, v, progress));
   }
 }
 

@@ -18,12 +18,20 @@
 #include <vector>
 
 #include "experiments/lib/pipeline.hpp"
+#include "toolpath/error_budget.hpp"
 
 namespace smoothsim::experiments {
 
-/// Reruns the removal of `group` (executed, under its height reference) with `options` for every
-/// toolpath::budgetVariants() variant, through smoothGroup() (the group's own part and path);
-/// fills group->budget in the variants' order.
+/// The removal of `group` (executed, under its height reference) rerun with `options` and the
+/// components `variant` removes taken out of its path error, through smoothGroup() (the group's
+/// own part and path): its final statistics. Independent of the group's own smoothing (only its
+/// execution is read), so the variants of every group may run on threads (runExperiments).
+BudgetOutcome budgetOutcome(const ExperimentSetup& setup, const removal::SimulationOptions& options,
+                            const GroupResult& group, const toolpath::BudgetVariant& variant,
+                            const ProgressFn& progress = {});
+
+/// budgetOutcome() for every toolpath::budgetVariants() variant, one after another: fills
+/// group->budget in the variants' order.
 void runBudget(const ExperimentSetup& setup, const removal::SimulationOptions& options,
                GroupResult* group, const ProgressFn& progress = {});
 

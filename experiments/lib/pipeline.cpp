@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -21,7 +20,6 @@
 #include "calibration/problem.hpp"
 #include "calibration/scenario.hpp"
 #include "experiments/lib/config_keys.hpp"
-#include "experiments/lib/budget.hpp"
 #include "experiments/lib/groups.hpp"
 #include "experiments/lib/paper_metrology.hpp"
 #include "experiments/lib/path_file.hpp"
@@ -32,11 +30,6 @@
 
 namespace smoothsim::experiments {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double secondsSince(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
 
 /// `config` with the keys of a stored fit ([fit.<reference>] parameters = ["section.key", ...],
 /// fitted_values = [...]) set to their fitted values, each checked against its key's range. Set
@@ -469,47 +462,6 @@ void smoothGroup(const ExperimentSetup& s, const removal::SimulationOptions& opt
   g->final_eval = metrology::evaluate(g->final_surface, s.evaluation);
   g->initial_cross = cross(g->initial_eval);
   g->final_cross = cross(g->final_eval);
-}
-
-ExperimentResult runExperiment(const ExperimentConfig& input, const RunOptions& run,
-                               const ProgressFn& progress) {
-  return runExperimentUnder(input, run, {effectiveConfig(input, run).height_reference}, progress)
-      .front();
-}
-
-std::vector<ExperimentResult> runExperimentUnder(
-    const ExperimentConfig& input, const RunOptions& run,
-    const std::vector<toolpath::HeightReference>& references, const ProgressFn& progress) {
-  const auto t0 = Clock::now();
-  RunOptions nominal_run = run;
-  nominal_run.height_reference = toolpath::HeightReference::kNominal;  // executed once, below
-  const ExperimentSetup setup = prepareExperiment(input, nominal_run, progress);
-  std::vector<ExperimentResult> out(references.size());
-  for (std::size_t k = 0; k < references.size(); ++k) {
-    RunOptions under = run;
-    under.height_reference = references[k];
-    out[k].config = effectiveConfig(input, under);  // its own fitted process, if stored
-    out[k].scenario_seed = setup.config.scenario_seed;
-    out[k].calibration_bc_rmse_m = setup.calibration_bc_rmse_m;
-    out[k].start_surface = setup.start_surface;
-    out[k].placement = setup.placement;
-  }
-  for (std::size_t gi = 0; gi < setup.config.groups.size(); ++gi) {
-    const auto tg = Clock::now();
-    const GroupResult executed = executeGroup(setup, gi, progress);
-    const double execute_s = secondsSince(tg);
-    for (std::size_t k = 0; k < references.size(); ++k) {
-      const auto ts = Clock::now();
-      GroupResult g = referencedGroup(setup, executed, references[k]);
-      const removal::SimulationOptions& options = out[k].config.removal.options;
-      smoothGroup(setup, options, &g, progress);
-      if (run.budget) runBudget(setup, options, &g, progress);
-      g.time_s = execute_s + secondsSince(ts);
-      out[k].groups.push_back(std::move(g));
-    }
-  }
-  for (ExperimentResult& r : out) r.time_s = secondsSince(t0);
-  return out;
 }
 
 std::string experimentLabel(const ExperimentConfig& config) {

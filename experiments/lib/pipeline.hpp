@@ -262,10 +262,23 @@ ExperimentResult runExperiment(const ExperimentConfig& config, const RunOptions&
 /// The same under each of `references` (options.height_reference is ignored), one result per
 /// reference in that order, each with config.height_reference set: the calibration,
 /// identification and execution are shared, only the touch-off and the removal are per
-/// reference. Each result's time_s is the wall time of the whole shared run.
+/// reference. runExperiments on one thread.
 std::vector<ExperimentResult> runExperimentUnder(
     const ExperimentConfig& config, const RunOptions& options,
     const std::vector<toolpath::HeightReference>& references, const ProgressFn& progress = {});
+
+/// runExperimentUnder for every config (each under `references`; empty: under its own
+/// effectiveConfig height reference), results config-major, reference-minor, on `threads`
+/// threads (>= 1; `experiment run --threads`): the setups, then every group's execution, then
+/// every (group, reference) smoothing and budget variant are independent tasks
+/// (experiments/lib/run_experiments.cpp). The results are those of one thread bit for bit; only
+/// the times differ. A group's time_s is its work (execution + smoothing + budget variants, on
+/// whichever thread), a result's time_s its setup's plus its groups'. `progress` may then be
+/// called from several threads, one call at a time. A failure rethrows what one thread would.
+std::vector<ExperimentResult> runExperiments(
+    const std::vector<ExperimentConfig>& configs, const RunOptions& options,
+    const std::vector<toolpath::HeightReference>& references, int threads,
+    const ProgressFn& progress = {});
 
 /// How outputs name an experiment run under its reference: the id ("I") under nominal,
 /// id + "_touch_off" under touch_off (HDF5 groups /exp_<label>, report image names).

@@ -1,4 +1,4 @@
-# common: unit factors and the seeded random source (uniform, normal, shuffles).
+# common: unit factors, the seeded random source (uniform, normal, shuffles), parallelFor.
 smoothsim_test(NAME common_test
-  SOURCES random_test.cpp units_test.cpp interval_test.cpp
+  SOURCES random_test.cpp units_test.cpp interval_test.cpp parallel_for_test.cpp
   DEPS smoothsim::common)

@@ -3,7 +3,7 @@
 smoothsim_test(NAME experiments_lib_test
                SOURCES lib/config_test.cpp lib/fit_test.cpp lib/sweep_test.cpp
                        lib/second_reflector_test.cpp lib/height_reference_test.cpp lib/budget_test.cpp
-                       lib/inputs_test.cpp lib/robot_setup_test.cpp
+                       lib/inputs_test.cpp lib/robot_setup_test.cpp lib/run_experiments_test.cpp
                DEPS smoothsim_experiments smoothsim_calibration_io)
 smoothsim_test(NAME experiments_io_test SOURCES io/sweep_store_test.cpp io/sweep_report_test.cpp
                        io/realisation_store_test.cpp
