@@ -87,9 +87,10 @@ run_fuzz() {
   install_missing_packages
   local dir=build-fuzz seconds=${FUZZ_SECONDS:-20} start=$SECONDS failed=()
   log "configuring ($dir, clang++, libFuzzer + ASan + UBSan)"
+  # No precompiled headers here: this build also checks that every source includes what it uses.
   CI= CXX=clang++ cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1" -DSMOOTHSIM_FUZZ=ON -DSMOOTHSIM_WERROR=OFF \
-    -DSMOOTHSIM_BUILD_TESTS=OFF -DSMOOTHSIM_BUILD_BENCH=OFF >/dev/null
+    -DSMOOTHSIM_BUILD_TESTS=OFF -DSMOOTHSIM_BUILD_BENCH=OFF -DSMOOTHSIM_PCH=OFF >/dev/null
   CI= cmake --build "$dir" -j "$JOBS" --target fuzz_all
   log "fuzz targets built in $((SECONDS - start)) s"
   mkdir -p "$dir/artifacts"

@@ -7,5 +7,6 @@ smoothsim_module(NAME calibration
           search_identifiers.cpp protocol.cpp registration.cpp tracker_model.cpp
           tracker_solver.cpp tracker_calibration.cpp
   PUBLIC_DEPS smoothsim::common smoothsim::kinematics Eigen3::Eigen
-  PRIVATE_DEPS fmt::fmt)
+  PRIVATE_DEPS fmt::fmt
+  PCH <Eigen/Dense> <Eigen/Geometry> <fmt/format.h>)
 # calibration/io (CSV data sets, model files) is its own module, listed in the top-level order.

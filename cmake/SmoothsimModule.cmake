@@ -1,14 +1,27 @@
-# smoothsim_module(NAME name SOURCES ... [PUBLIC_DEPS ...] [PRIVATE_DEPS ...])
+# smoothsim_precompile(<target> <header>...): with SMOOTHSIM_PCH, the third-party <header>s
+# are parsed once per target into a precompiled header instead of once per source file
+# (BENCHMARKS.md, "Time to an answer": CLI11 alone costs ~4 s of parsing per source file). Only
+# headers the target's include path reaches; the sources still include what they use (the
+# build with SMOOTHSIM_PCH=OFF, ./run.sh fuzz, checks that they do).
+function(smoothsim_precompile target)
+  if(SMOOTHSIM_PCH AND ARGN)
+    target_precompile_headers(${target} PRIVATE ${ARGN})
+  endif()
+endfunction()
+
+# smoothsim_module(NAME name SOURCES ... [PUBLIC_DEPS ...] [PRIVATE_DEPS ...] [PCH <header>...])
 # One static library per module, exported as smoothsim::<name>. Includes are rooted at the
 # repository top (#include "metrology/psd.hpp"). Every module is recorded (with the directory of
 # its sources) for the include-against-link-line check, smoothsim_write_module_manifest().
+# PCH: the heavy third-party headers its sources include (smoothsim_precompile).
 function(smoothsim_module)
-  cmake_parse_arguments(ARG "" "NAME" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "" "NAME" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS;PCH" ${ARGN})
   set(target smoothsim_${ARG_NAME})
   add_library(${target} STATIC ${ARG_SOURCES})
   add_library(smoothsim::${ARG_NAME} ALIAS ${target})
   target_include_directories(${target} PUBLIC ${PROJECT_SOURCE_DIR})
   target_link_libraries(${target} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE smoothsim_warnings ${ARG_PRIVATE_DEPS})
+  smoothsim_precompile(${target} ${ARG_PCH})
   file(RELATIVE_PATH dir ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
   set_target_properties(${target} PROPERTIES SMOOTHSIM_MODULE_DIR ${dir})
   set_property(GLOBAL APPEND PROPERTY SMOOTHSIM_MODULE_TARGETS ${target})
@@ -69,14 +82,19 @@ function(smoothsim_write_module_manifest file)
   file(WRITE ${file} "${content}")
 endfunction()
 
-# smoothsim_test(NAME name SOURCES ... DEPS ...)
+# smoothsim_test(NAME name SOURCES ... DEPS ... [PCH <header>...])
 # One Catch2 v2 executable; every TEST_CASE becomes its own ctest entry. Test inputs come from
 # the repository: SMOOTHSIM_DATA_DIR (data/: the IRB120 + FARO set, the MetroPro sample) and
 # SMOOTHSIM_TEST_DATA_DIR (tests/data/: small fixtures of the tests themselves).
+# PCH (default: Catch2, Eigen and fmt, which every test but common's includes): smoothsim_precompile.
 function(smoothsim_test)
-  cmake_parse_arguments(ARG "" "NAME" "SOURCES;DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "" "NAME" "SOURCES;DEPS;PCH" ${ARGN})
+  if(NOT DEFINED ARG_PCH)
+    set(ARG_PCH <catch2/catch.hpp> <Eigen/Dense> <Eigen/Geometry> <fmt/format.h>)
+  endif()
   add_executable(${ARG_NAME} ${ARG_SOURCES})
   target_link_libraries(${ARG_NAME} PRIVATE smoothsim_catch_main smoothsim_warnings ${ARG_DEPS})
+  smoothsim_precompile(${ARG_NAME} ${ARG_PCH})
   target_compile_definitions(${ARG_NAME} PRIVATE
     SMOOTHSIM_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
     SMOOTHSIM_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")

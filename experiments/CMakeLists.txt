@@ -25,7 +25,8 @@ smoothsim_module(NAME experiments
   # metrology_io: [surface] file (lib/start_surface.cpp); calibration_io: the [robot] true_model
   # and [[group]] model files (lib/robot_setup.cpp)
   PRIVATE_DEPS smoothsim::metrology_io smoothsim::calibration_io smoothsim::git_revision fmt::fmt MPI::MPI_CXX
-               Threads::Threads)
+               Threads::Threads
+  PCH <Eigen/Dense> <Eigen/Geometry> <fmt/format.h> <nlohmann/json.hpp> <toml++/toml.h>)
 
 smoothsim_module(NAME experiments_io
   SOURCES io/h5_writer.cpp io/summary.cpp io/report.cpp io/report_figure.cpp io/sweep_store.cpp
@@ -36,7 +37,8 @@ smoothsim_module(NAME experiments_io
           io/budget_report.cpp
   PUBLIC_DEPS smoothsim::experiments
   PRIVATE_DEPS smoothsim::metrology_io smoothsim::common_io smoothsim::git_revision PkgConfig::HDF5
-               ${OpenCV_LIBS} fmt::fmt)
+               ${OpenCV_LIBS} fmt::fmt
+  PCH <Eigen/Dense> <Eigen/Geometry> <fmt/format.h> <nlohmann/json.hpp> <toml++/toml.h>)
 
 smoothsim_module(NAME cli
   SOURCES cli/cli_util.cpp cli/options.cpp
@@ -46,7 +48,8 @@ smoothsim_module(NAME cli
           cli/command_simulate.cpp cli/command_sweep.cpp cli/command_toolpath.cpp cli/realisations_run.cpp
   PUBLIC_DEPS CLI11::CLI11 smoothsim::experiments_io
   PRIVATE_DEPS smoothsim::calibration_io smoothsim::metrology_io smoothsim::common_io
-               smoothsim::git_revision PkgConfig::HDF5 ${OpenCV_LIBS} fmt::fmt)
+               smoothsim::git_revision PkgConfig::HDF5 ${OpenCV_LIBS} fmt::fmt
+  PCH <CLI/CLI.hpp> <Eigen/Dense> <Eigen/Geometry> <fmt/format.h> <nlohmann/json.hpp> <toml++/toml.h>)
 
 add_executable(smoothsim cli/main.cpp cli/allocation.cpp)
 target_link_libraries(smoothsim PRIVATE smoothsim::cli smoothsim::common_io smoothsim::git_revision

@@ -5,4 +5,5 @@ smoothsim_module(NAME removal
           simulate.cpp initial_surface.cpp print_through.cpp bonded_layer.cpp
           measured_surface.cpp
   PUBLIC_DEPS smoothsim::metrology smoothsim::toolpath Eigen3::Eigen
-  PRIVATE_DEPS smoothsim::common fmt::fmt)
+  PRIVATE_DEPS smoothsim::common fmt::fmt
+  PCH <Eigen/Core> <Eigen/Geometry> <fmt/format.h>)

@@ -8,4 +8,5 @@ smoothsim_module(NAME metrology_io
   SOURCES binary_reader.cpp metropro.cpp datx.cpp gsf.cpp surface_h5.cpp xyz.cpp read_surface.cpp
           png_file.cpp map_png.cpp figure_style.cpp figure_csv.cpp plot.cpp heat_map.cpp psd_csv.cpp
   PUBLIC_DEPS smoothsim::metrology smoothsim::common_io
-  PRIVATE_DEPS ${OpenCV_LIBS} PkgConfig::PLPLOT fmt::fmt)
+  PRIVATE_DEPS ${OpenCV_LIBS} PkgConfig::PLPLOT fmt::fmt
+  PCH <Eigen/Core> <fmt/format.h> <opencv2/core.hpp>)

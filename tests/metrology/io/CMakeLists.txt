@@ -20,7 +20,8 @@ endif()
 # common/io (atomic files, the HDF5 layer): its own small executable, none of the format
 # libraries. Kept here until tests/ has a common/ folder (tests/CMakeLists.txt is not ours).
 smoothsim_test(NAME common_io_test SOURCES atomic_file_test.cpp h5_test.cpp output_dir_test.cpp
-  DEPS smoothsim::common_io)
+  DEPS smoothsim::common_io
+  PCH <catch2/catch.hpp>)
 
 # Disk full (issue 18): an LD_PRELOAD shim fails writes with ENOSPC (no tmpfs mount needed, so it
 # runs in any CI sandbox); disk_full_writer runs one writer per process under it.
