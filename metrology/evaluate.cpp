@@ -53,7 +53,7 @@ Evaluation evaluate(const Surface& surface, const EvaluateOptions& options) {
   if (options.psd_source != PsdSource::kNone) {
     const Surface& source = options.psd_source == PsdSource::kEvaluated ? e.evaluated
                                                                         : e.detrended.surface;
-    e.psd = psd1d(restrictToMask(source, e.aperture.mask), options.psd);
+    e.psd = Psd1dEngine(source.ny(), source.nx(), options.psd).compute(source, e.aperture.mask);
   }
 
   Conventions& c = e.conventions;

@@ -13,6 +13,8 @@ namespace smoothsim::metrology {
 namespace {
 
 constexpr double kEdgeTolerance = 1e-9;
+// Rows per block of the row transforms: 8 × 2048 doubles and their spectra fit in L2.
+constexpr Eigen::Index kRowBlock = 8;
 
 Eigen::VectorXd windowValues(Window window, Eigen::Index n) {
   Eigen::VectorXd w(n);
@@ -40,6 +42,27 @@ double validMean(const Surface& surface, const char* where) {
   const Eigen::Index n = surface.valid.count();
   if (n == 0) throw std::invalid_argument(std::string(where) + ": the surface has no valid pixel");
   return surface.valid.select(surface.height_m, 0.0).sum() / static_cast<double>(n);
+}
+
+// The mean over valid (and inside `mask`, if given) pixels. Summed in row-major order from 0 over
+// the used pixels only: the same partial sums as Eigen's select(…).sum() over the whole grid
+// (a scalar row-major loop that adds +0 at the other pixels), at half the memory traffic when
+// the aperture covers half the map.
+double validMean(const Surface& surface, const Mask* mask, const char* where) {
+  if (mask == nullptr) return validMean(surface, where);
+  double sum = 0.0;
+  Eigen::Index n = 0;
+  const Eigen::Index size = surface.height_m.size();
+  const double* z = surface.height_m.data();
+  const bool* valid = surface.valid.data();
+  const bool* inside = mask->data();
+  for (Eigen::Index i = 0; i < size; ++i) {
+    if (!(valid[i] && inside[i])) continue;
+    sum += z[i];
+    ++n;
+  }
+  if (n == 0) throw std::invalid_argument(std::string(where) + ": the surface has no valid pixel");
+  return sum / static_cast<double>(n);
 }
 
 std::string lowerCase(std::string s) {
@@ -114,18 +137,58 @@ Psd1dEngine::Psd1dEngine(Eigen::Index ny, Eigen::Index nx, const PsdOptions& opt
                                 std::to_string(ny) + " x " + std::to_string(nx));
   }
   window_ = windowValues(options.window, n);
-  if (rows) rows_fft_.emplace(ny, nx);
+  if (rows) rows_fft_.emplace(std::min(ny, kRowBlock), nx);
   if (cols) columns_fft_.emplace(nx, ny);
   power_.resize(n / 2 + 1);
   line_weight_.resize(std::max(nx, ny));
 }
 
-// Adds Σ_lines |Z_k|² into power_ and Σ_lines Σ_valid w² into weight for the rows or the columns
-// of the mean-removed surface, invalid samples 0. Lines are written straight into the batched
-// RowFft's buffer (columns through 32 × 32 tiles, to stay in cache); the power is summed over the
-// spectrum row by row, which is contiguous.
-void Psd1dEngine::accumulate(const Surface& surface, double offset, bool columns, RowFft& fft,
-                             double& weight, Eigen::Index& n_lines) {
+// Adds Σ_lines |Z_k|² into power_ and Σ_lines Σ_valid w² into weight for the rows of the
+// mean-removed surface, invalid samples 0. The lines with a valid sample are packed into the
+// block buffer and transformed kRowBlock at a time while they are in cache; a line without one is
+// all zeros and would add exactly +0 to every bin. The sums run over the lines in order, as a
+// transform of the whole grid at once would.
+void Psd1dEngine::accumulateRows(const Surface& surface, const Mask* mask, double offset,
+                                 double& weight, Eigen::Index& n_lines) {
+  RowFft& fft = *rows_fft_;
+  const Eigen::Index block = fft.rows();
+  const Eigen::Index n = nx_;
+  auto real = fft.realBuffer();
+  const Eigen::VectorXd& w = window_;
+  Eigen::Index filled = 0;
+  auto flush = [&] {
+    if (filled == 0) return;
+    fft.executeForward();
+    const auto spectrum = fft.spectrumBuffer();
+    for (Eigen::Index r = 0; r < filled; ++r) power_.array() += spectrum.row(r).abs2().transpose();
+    filled = 0;
+  };
+  for (Eigen::Index r = 0; r < ny_; ++r) {
+    const double* z = surface.height_m.row(r).data();
+    const bool* valid = surface.valid.row(r).data();
+    const bool* inside = mask ? mask->row(r).data() : nullptr;
+    double* line = real.row(filled).data();
+    double line_weight = 0.0;
+    for (Eigen::Index c = 0; c < n; ++c) {
+      const bool ok = valid[c] && (inside == nullptr || inside[c]);
+      line[c] = ok ? (z[c] - offset) * w(c) : 0.0;
+      line_weight += ok ? w(c) * w(c) : 0.0;
+    }
+    weight += line_weight;
+    if (line_weight > 0.0) {
+      ++n_lines;
+      if (++filled == block) flush();
+    }
+  }
+  flush();
+}
+
+// As accumulateRows for the columns, through the whole-grid batched RowFft (columns written
+// through 32 × 32 tiles, to stay in cache); the power is summed over the spectrum row by row,
+// which is contiguous.
+void Psd1dEngine::accumulateColumns(const Surface& surface, const Mask* mask, double offset,
+                                    double& weight, Eigen::Index& n_lines) {
+  RowFft& fft = *columns_fft_;
   const Eigen::Index lines = fft.rows();
   const Eigen::Index n = fft.cols();
   auto real = fft.realBuffer();
@@ -133,26 +196,16 @@ void Psd1dEngine::accumulate(const Surface& surface, double offset, bool columns
   const auto& valid = surface.valid;
   const Eigen::VectorXd& w = window_;
   line_weight_.head(lines).setZero();
-  if (!columns) {
-    for (Eigen::Index r = 0; r < lines; ++r) {
-      for (Eigen::Index c = 0; c < n; ++c) {
-        const bool ok = valid(r, c);
-        real(r, c) = ok ? (z(r, c) - offset) * w(c) : 0.0;
-        line_weight_(r) += ok ? w(c) * w(c) : 0.0;
-      }
-    }
-  } else {
-    constexpr Eigen::Index kTile = 32;
-    for (Eigen::Index r0 = 0; r0 < lines; r0 += kTile) {
-      for (Eigen::Index c0 = 0; c0 < n; c0 += kTile) {
-        const Eigen::Index r1 = std::min(r0 + kTile, lines);
-        const Eigen::Index c1 = std::min(c0 + kTile, n);
-        for (Eigen::Index c = c0; c < c1; ++c) {    // surface row c
-          for (Eigen::Index r = r0; r < r1; ++r) {  // surface column r
-            const bool ok = valid(c, r);
-            real(r, c) = ok ? (z(c, r) - offset) * w(c) : 0.0;
-            line_weight_(r) += ok ? w(c) * w(c) : 0.0;
-          }
+  constexpr Eigen::Index kTile = 32;
+  for (Eigen::Index r0 = 0; r0 < lines; r0 += kTile) {
+    for (Eigen::Index c0 = 0; c0 < n; c0 += kTile) {
+      const Eigen::Index r1 = std::min(r0 + kTile, lines);
+      const Eigen::Index c1 = std::min(c0 + kTile, n);
+      for (Eigen::Index c = c0; c < c1; ++c) {    // surface row c
+        for (Eigen::Index r = r0; r < r1; ++r) {  // surface column r
+          const bool ok = valid(c, r) && (mask == nullptr || (*mask)(c, r));
+          real(r, c) = ok ? (z(c, r) - offset) * w(c) : 0.0;
+          line_weight_(r) += ok ? w(c) * w(c) : 0.0;
         }
       }
     }
@@ -166,7 +219,19 @@ void Psd1dEngine::accumulate(const Surface& surface, double offset, bool columns
   for (Eigen::Index r = 0; r < lines; ++r) power_.array() += spectrum.row(r).abs2().transpose();
 }
 
-Psd1d Psd1dEngine::compute(const Surface& surface) {
+Psd1d Psd1dEngine::compute(const Surface& surface) { return run(surface, nullptr); }
+
+Psd1d Psd1dEngine::compute(const Surface& surface, const Mask& mask) {
+  if (mask.rows() != surface.ny() || mask.cols() != surface.nx()) {
+    throw std::invalid_argument("Psd1dEngine: mask is " + std::to_string(mask.rows()) + " x " +
+                                std::to_string(mask.cols()) + ", surface is " +
+                                std::to_string(surface.ny()) + " x " +
+                                std::to_string(surface.nx()));
+  }
+  return run(surface, &mask);
+}
+
+Psd1d Psd1dEngine::run(const Surface& surface, const Mask* mask) {
   if (surface.ny() != ny_ || surface.nx() != nx_ || surface.valid.rows() != ny_ ||
       surface.valid.cols() != nx_) {
     throw std::invalid_argument("Psd1dEngine: planned for " + std::to_string(ny_) + " x " +
@@ -179,13 +244,13 @@ Psd1d Psd1dEngine::compute(const Surface& surface) {
                                 std::to_string(surface.dx_m) + " m, dy " +
                                 std::to_string(surface.dy_m) + " m");
   }
-  const double mean = validMean(surface, "psd1d");
+  const double mean = validMean(surface, mask, "psd1d");
   const double offset = options_.remove_mean ? mean : 0.0;
   power_.setZero();
   double weight = 0.0;
   Eigen::Index n_lines = 0;
-  if (rows_fft_) accumulate(surface, offset, false, *rows_fft_, weight, n_lines);
-  if (columns_fft_) accumulate(surface, offset, true, *columns_fft_, weight, n_lines);
+  if (rows_fft_) accumulateRows(surface, mask, offset, weight, n_lines);
+  if (columns_fft_) accumulateColumns(surface, mask, offset, weight, n_lines);
 
   const double spacing = rows_fft_ ? surface.dx_m : surface.dy_m;
   const Eigen::Index n = window_.size();

@@ -92,21 +92,31 @@ Psd1d psd1d(const Surface& surface, const PsdOptions& options = {});
 
 /// psd1d for many surfaces of one shape: the FFT plans and the work buffers are made once, so
 /// compute() allocates only its small result (fresh 2048² buffers cost more than the FFT itself
-/// on a machine with slow page faults). Not thread-safe: one engine per thread.
+/// on a machine with slow page faults). Rows are transformed a few at a time in a cache-sized
+/// buffer, and lines without a valid sample are skipped (their spectrum is zero): the result is
+/// bit-identical to transforming every line of the whole grid at once. Not thread-safe: one
+/// engine per thread.
 class Psd1dEngine {
  public:
   /// Throws std::invalid_argument on fewer than 2 samples per line or kBoth with nx != ny.
   Psd1dEngine(Eigen::Index ny, Eigen::Index nx, const PsdOptions& options = {});
   /// Throws std::invalid_argument on a shape mismatch, no valid pixel, or kBoth with dx != dy.
   Psd1d compute(const Surface& surface);
+  /// The PSD of the surface restricted to `mask` (pixels outside it count as invalid), bit for
+  /// bit compute(restrictToMask(surface, mask)) (evaluate.hpp) without the copy. Throws as
+  /// compute(), and on a mask of another shape.
+  Psd1d compute(const Surface& surface, const Mask& mask);
 
  private:
-  void accumulate(const Surface& surface, double offset, bool columns, RowFft& fft,
-                  double& weight, Eigen::Index& n_lines);
+  Psd1d run(const Surface& surface, const Mask* mask);
+  void accumulateRows(const Surface& surface, const Mask* mask, double offset, double& weight,
+                      Eigen::Index& n_lines);
+  void accumulateColumns(const Surface& surface, const Mask* mask, double offset,
+                         double& weight, Eigen::Index& n_lines);
   PsdOptions options_;
   Eigen::Index ny_, nx_;
   Eigen::VectorXd window_;
-  std::optional<RowFft> rows_fft_;     ///< ny lines of nx (rows)
+  std::optional<RowFft> rows_fft_;     ///< a block of up to 8 lines of nx (rows)
   std::optional<RowFft> columns_fft_;  ///< nx lines of ny (columns)
   Eigen::VectorXd power_;              ///< Σ_lines |Z_k|²
   Eigen::VectorXd line_weight_;        ///< Σ_valid w² per line

@@ -1,5 +1,7 @@
 // PSD conventions (psd.hpp): Parseval, a pure sine's peak, white-noise levels, radial average.
 #include "metrology/aperture.hpp"
+#include "metrology/evaluate.hpp"
+#include "metrology/fft.hpp"
 #include "metrology/psd.hpp"
 #include "metrology/statistics.hpp"
 #include "metrology/surface.hpp"
@@ -46,6 +48,48 @@ double weightedMeanSquareRows(const Surface& s, Window window) {
     }
   }
   return num / den;
+}
+
+// The 1-D PSD over rows as psd.hpp defines it, by one batched transform of every row of the
+// whole grid (the engine's implementation before it worked in blocks of rows): the reference the
+// engine must equal bit for bit.
+Psd1d referenceRowsPsd(const Surface& s, const PsdOptions& o) {
+  const Eigen::Index nx = s.nx();
+  const Eigen::Index ny = s.ny();
+  const double mean = s.valid.select(s.height_m, 0.0).sum() / static_cast<double>(s.valid.count());
+  const double offset = o.remove_mean ? mean : 0.0;
+  Eigen::VectorXd w(nx);
+  for (Eigen::Index c = 0; c < nx; ++c) {
+    const double t = static_cast<double>(c);
+    const double n = static_cast<double>(nx);
+    w(c) = o.window == Window::kHann ? 0.5 - 0.5 * std::cos(2.0 * std::numbers::pi * t / n)
+           : o.window == Window::kWelch ? 1.0 - ((t - 0.5 * n) / (0.5 * n)) * ((t - 0.5 * n) / (0.5 * n))
+                                        : 1.0;
+  }
+  RowFft fft(ny, nx);
+  auto real = fft.realBuffer();
+  Eigen::VectorXd line_weight = Eigen::VectorXd::Zero(ny);
+  for (Eigen::Index r = 0; r < ny; ++r) {
+    for (Eigen::Index c = 0; c < nx; ++c) {
+      const bool ok = s.valid(r, c);
+      real(r, c) = ok ? (s.height_m(r, c) - offset) * w(c) : 0.0;
+      line_weight(r) += ok ? w(c) * w(c) : 0.0;
+    }
+  }
+  double weight = 0.0;
+  Psd1d p;
+  for (Eigen::Index r = 0; r < ny; ++r) {
+    if (line_weight(r) > 0.0) ++p.n_lines;
+    weight += line_weight(r);
+  }
+  fft.executeForward();
+  const auto spectrum = fft.spectrumBuffer();
+  Eigen::VectorXd power = Eigen::VectorXd::Zero(nx / 2 + 1);
+  for (Eigen::Index r = 0; r < ny; ++r) power.array() += spectrum.row(r).abs2().transpose();
+  p.psd_m2m = power * (2.0 * s.dx_m / weight);
+  p.psd_m2m(0) *= 0.5;
+  if (nx % 2 == 0) p.psd_m2m(nx / 2) *= 0.5;
+  return p;
 }
 
 }  // namespace
@@ -246,6 +290,37 @@ TEST_CASE("Psd1dEngine reused over surfaces equals the one-shot psd1d", "[psd]")
   CHECK_THROWS_AS(engine.compute(makeCenteredSurface(40, 40, 1e-4, 2e-4)), std::invalid_argument);
   CHECK(o.describe().find("one-sided") != std::string::npos);
   CHECK(o.describe(true).find("two-sided") != std::string::npos);
+}
+
+TEST_CASE("Psd1dEngine over rows in blocks, and with a mask, is bit-identical to the whole-grid "
+          "transform of the restricted surface", "[psd]") {
+  // Sizes of the benchmark (2048), of the experiments' grids (odd, prime) and tiny ones; a
+  // partial last block, lines without a valid sample (outside the disk) and lines inside it.
+  for (const auto& [nx, ny] : {std::pair<Eigen::Index, Eigen::Index>{40, 40}, {53, 37}, {375, 376},
+                               {601, 601}, {2048, 2048}}) {
+    for (Window window : {Window::kNone, Window::kHann}) {
+      CAPTURE(nx, ny, windowName(window));
+      Surface s = randomSurface(nx, ny, 1e-4, 1e-4, 1e-9, 2e-9, static_cast<std::uint64_t>(nx));
+      s.valid = circularMask(s, {0.0, 0.0}, 0.9e-4 * static_cast<double>(std::min(nx, ny)));
+      const Mask aperture = circularMask(s, {0.2e-4, -0.1e-4}, 0.7e-4 * static_cast<double>(std::min(nx, ny)));
+      PsdOptions o;
+      o.window = window;
+      Psd1dEngine engine(ny, nx, o);
+      const Surface restricted = restrictToMask(s, aperture);
+      const Psd1d masked = engine.compute(s, aperture);
+      const Psd1d reference = referenceRowsPsd(restricted, o);
+      CHECK((masked.psd_m2m.array() == reference.psd_m2m.array()).all());
+      CHECK(masked.n_lines == reference.n_lines);
+      CHECK(masked.n_lines < ny);
+      const Psd1d whole = engine.compute(s);
+      const Psd1d whole_reference = referenceRowsPsd(s, o);
+      CHECK((whole.psd_m2m.array() == whole_reference.psd_m2m.array()).all());
+      CHECK((psd1d(restricted, o).psd_m2m.array() == masked.psd_m2m.array()).all());
+    }
+  }
+  Psd1dEngine engine(40, 40);
+  CHECK_THROWS_WITH(engine.compute(makeCenteredSurface(40, 40, 1e-4, 1e-4), Mask::Constant(40, 41, true)),
+                    Catch::Contains("mask is 40 x 41"));
 }
 
 TEST_CASE("psd: invalid input is rejected with the reason", "[psd]") {
