@@ -56,7 +56,9 @@ void BM_FftwForwardInverse2048(benchmark::State& state) {
 BENCHMARK(BM_FftwForwardInverse2048)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // Band-pass (planned once, applied per iteration) + PV/rms/mean over the aperture + 1-D PSD
-// over rows; the floor is measured in the same iteration, so the ratio is side by side.
+// over rows of the band-passed surface inside the aperture (what evaluate does with the paper's
+// settings and PsdSource::kEvaluated); the floor is measured in the same iteration, so the ratio
+// is side by side.
 void BM_BandpassStatsPsd2048(benchmark::State& state) {
   const mt::Surface& map = testMap();
   mt::BandpassFilter filter(kN, kN, kDx, kDx, mt::BandpassOptions{}, /*measure_plan=*/true);
@@ -66,11 +68,11 @@ void BM_BandpassStatsPsd2048(benchmark::State& state) {
   // Warm-up: the first pass touches the fresh buffers (page faults are slow on these machines);
   // the timed passes show the steady state of a planned, reused pipeline.
   filter.apply(map, filtered);
-  benchmark::DoNotOptimize(psd_engine.compute(filtered).psd_m2m.data());
+  benchmark::DoNotOptimize(psd_engine.compute(filtered, aperture).psd_m2m.data());
   smoothsim::bench::againstFftwFloor(state, map.height_m, /*measure=*/true, [&] {
     filter.apply(map, filtered);
     const mt::Statistics st = mt::statistics(filtered, aperture);
-    const mt::Psd1d psd = psd_engine.compute(filtered);
+    const mt::Psd1d psd = psd_engine.compute(filtered, aperture);
     benchmark::DoNotOptimize(st.rms_m);
     benchmark::DoNotOptimize(psd.psd_m2m.data());
   });

@@ -1,5 +1,6 @@
 #include "metrology/bandpass.hpp"
 
+#include <algorithm>
 #include <cassert>
 #include <cmath>
 #include <sstream>
@@ -101,6 +102,52 @@ std::string BandpassOptions::describe() const {
   return out.str();
 }
 
+std::vector<std::pair<Eigen::Index, Eigen::Index>> BandpassFilter::keptColumnRanges(
+    Eigen::Index pny, Eigen::Index pnx, double dx_m, double dy_m, const BandpassOptions& o) {
+  const double f_lo = std::isinf(o.high_wavelength_m) ? 0.0 : 1.0 / o.high_wavelength_m;
+  const double f_hi = 1.0 / o.low_wavelength_m;
+  const double f2_lo = f_lo * f_lo * (1.0 - kEdgeTolerance);
+  const double f2_hi = f_hi * f_hi * (1.0 + kEdgeTolerance);
+  const Eigen::Index half = pnx / 2 + 1;
+  std::vector<std::pair<Eigen::Index, Eigen::Index>> kept(static_cast<std::size_t>(pny), {0, 0});
+  for (Eigen::Index ky = 0; ky < pny; ++ky) {
+    const double fy = fftFrequency(ky, pny, dy_m);
+    Eigen::Index first = -1;
+    Eigen::Index last = -1;
+    for (Eigen::Index kx = 0; kx < half; ++kx) {
+      const double fx = static_cast<double>(kx) / (static_cast<double>(pnx) * dx_m);
+      const double f2 = fx * fx + fy * fy;
+      const bool keep = f2 > 0.0 && f2 >= f2_lo && f2 <= f2_hi;
+      if (keep) {
+        if (first < 0) first = kx;
+        assert(last < 0 || last == kx);  // contiguous: fx grows with kx
+        last = kx + 1;
+      }
+    }
+    if (first >= 0) kept[static_cast<std::size_t>(ky)] = {first, last};
+  }
+  return kept;
+}
+
+namespace {
+
+Eigen::Index countBins(const std::vector<std::pair<Eigen::Index, Eigen::Index>>& kept) {
+  Eigen::Index n = 0;
+  for (const auto& [first, last] : kept) n += last - first;
+  return n;
+}
+
+Eigen::Index leadingColumns(const std::vector<std::pair<Eigen::Index, Eigen::Index>>& kept) {
+  Eigen::Index n = 1;  // at least one column, so that the plans exist when nothing is kept
+  for (const auto& range : kept) n = std::max(n, range.second);
+  return n;
+}
+
+// Rows per block of the row transforms: 8 rows of 2048 and their spectra fit in L2.
+constexpr Eigen::Index kRowBlock = 8;
+
+}  // namespace
+
 BandpassFilter::BandpassFilter(Eigen::Index ny, Eigen::Index nx, double dx_m, double dy_m,
                                const BandpassOptions& options, bool measure_plan)
     : options_(checked(options, ny, nx, dx_m, dy_m)),
@@ -110,34 +157,18 @@ BandpassFilter::BandpassFilter(Eigen::Index ny, Eigen::Index nx, double dx_m, do
       pnx_(nx * options.pad_factor),
       dx_m_(dx_m),
       dy_m_(dy_m),
-      fft_(pny_, pnx_, measure_plan) {
-  const double f_lo = std::isinf(options.high_wavelength_m) ? 0.0 : 1.0 / options.high_wavelength_m;
-  const double f_hi = 1.0 / options.low_wavelength_m;
-  const double f2_lo = f_lo * f_lo * (1.0 - kEdgeTolerance);
-  const double f2_hi = f_hi * f_hi * (1.0 + kEdgeTolerance);
-  const Eigen::Index half = pnx_ / 2 + 1;
-  kept_columns_.assign(static_cast<std::size_t>(pny_), {0, 0});
-  for (Eigen::Index ky = 0; ky < pny_; ++ky) {
-    const double fy = fftFrequency(ky, pny_, dy_m);
-    Eigen::Index first = -1;
-    Eigen::Index last = -1;
-    for (Eigen::Index kx = 0; kx < half; ++kx) {
-      const double fx = static_cast<double>(kx) / (static_cast<double>(pnx_) * dx_m);
-      const double f2 = fx * fx + fy * fy;
-      const bool keep = f2 > 0.0 && f2 >= f2_lo && f2 <= f2_hi;
-      if (keep) {
-        if (first < 0) first = kx;
-        assert(last < 0 || last == kx);  // contiguous: fx grows with kx
-        last = kx + 1;
-      }
-    }
-    if (first >= 0) {
-      kept_columns_[static_cast<std::size_t>(ky)] = {first, last};
-      kept_bins_ += last - first;
-    }
-  }
+      kept_columns_(keptColumnRanges(pny_, pnx_, dx_m, dy_m, options)),
+      kept_bins_(countBins(kept_columns_)),
+      kept_cols_(leadingColumns(kept_columns_)),
+      rows_fft_(std::min(pny_, kRowBlock), pnx_, measure_plan),
+      columns_fft_(pny_, kept_cols_, measure_plan) {
+  block_rows_.reserve(static_cast<std::size_t>(rows_fft_.rows()));
 }
 
+// The 2-D r2c is the row r2c followed by the column c2c of the half-spectrum, and the c2r the
+// column c2c followed by the row c2r; the columns kx ≥ kept_cols_ are zero after the mask, so
+// only the leading kept_cols_ go through the column passes (in columns_fft_'s buffer, pny ×
+// kept_cols_), and the row passes run kRowBlock rows at a time in cache.
 void BandpassFilter::apply(const Surface& in, Surface& out) {
   if (in.ny() != ny_ || in.nx() != nx_ || !sameSpacing(in.dx_m, dx_m_) ||
       !sameSpacing(in.dy_m, dy_m_)) {
@@ -157,30 +188,84 @@ void BandpassFilter::apply(const Surface& in, Surface& out) {
     const Eigen::Index n = in.valid.count();
     fill = n > 0 ? in.valid.select(in.height_m, 0.0).sum() / static_cast<double>(n) : 0.0;
   }
-  auto real = fft_.realBuffer();
-  if (options_.pad_factor > 1) real.setConstant(fill);
-  real.topLeftCorner(ny_, nx_) = in.valid.select(in.height_m, fill);
-  fft_.executeForward();
+  const Eigen::Index half = pnx_ / 2 + 1;
+  const Eigen::Index kc = kept_cols_;
+  auto real = rows_fft_.realBuffer();
+  auto spectrum = rows_fft_.spectrumBuffer();
+  auto columns = columns_fft_.buffer();
 
-  auto spectrum = fft_.spectrumBuffer();
+  // Forward row pass into the leading columns of the half-spectrum.
+  auto flushForward = [&] {
+    if (block_rows_.empty()) return;
+    rows_fft_.executeForward();
+    for (std::size_t b = 0; b < block_rows_.size(); ++b) {
+      columns.row(block_rows_[b]) = spectrum.row(static_cast<Eigen::Index>(b)).head(kc);
+    }
+    block_rows_.clear();
+  };
+  for (Eigen::Index r = 0; r < pny_; ++r) {
+    auto line = real.row(static_cast<Eigen::Index>(block_rows_.size()));
+    bool zero = fill == 0.0;
+    if (r < ny_) {
+      const double* z = in.height_m.row(r).data();
+      const bool* valid = in.valid.row(r).data();
+      for (Eigen::Index c = 0; c < nx_; ++c) {
+        const double v = valid[c] ? z[c] : fill;
+        line(c) = v;
+        zero = zero && v == 0.0;
+      }
+    }
+    if (zero) {  // an all-zero row has an all-zero spectrum
+      columns.row(r).setZero();
+      continue;
+    }
+    line.tail(pnx_ - (r < ny_ ? nx_ : 0)).setConstant(fill);
+    block_rows_.push_back(r);
+    if (static_cast<Eigen::Index>(block_rows_.size()) == rows_fft_.rows()) flushForward();
+  }
+  flushForward();
+
+  // Column passes and the annulus mask (scaled by 1/(pny·pnx) for the unnormalised pair).
+  columns_fft_.executeForward();
   const double scale = 1.0 / (static_cast<double>(pny_) * static_cast<double>(pnx_));
-  const Eigen::Index half = spectrum.cols();
   for (Eigen::Index ky = 0; ky < pny_; ++ky) {
     const auto [first, last] = kept_columns_[static_cast<std::size_t>(ky)];
-    auto row = spectrum.row(ky);
+    auto row = columns.row(ky);
     row.head(first).setZero();
     row.segment(first, last - first) *= scale;
-    row.tail(half - last).setZero();
+    row.tail(kc - last).setZero();
   }
-  fft_.executeInverse();
+  columns_fft_.executeBackward();
 
+  // Backward row pass of the rows that are kept (cropped, with a valid pixel), mask restored.
   out.dx_m = in.dx_m;
   out.dy_m = in.dy_m;
   out.x0_m = in.x0_m;
   out.y0_m = in.y0_m;
   out.valid = in.valid;
   out.height_m.resize(ny_, nx_);
-  out.height_m = in.valid.select(real.topLeftCorner(ny_, nx_), 0.0);
+  auto flushBackward = [&] {
+    if (block_rows_.empty()) return;
+    rows_fft_.executeInverse();  // destroys the block's spectrum: it is rewritten per block
+    for (std::size_t b = 0; b < block_rows_.size(); ++b) {
+      const Eigen::Index r = block_rows_[b];
+      out.height_m.row(r) =
+          in.valid.row(r).select(real.row(static_cast<Eigen::Index>(b)).head(nx_), 0.0);
+    }
+    block_rows_.clear();
+  };
+  for (Eigen::Index r = 0; r < ny_; ++r) {
+    if (!in.valid.row(r).any()) {
+      out.height_m.row(r).setZero();
+      continue;
+    }
+    auto line = spectrum.row(static_cast<Eigen::Index>(block_rows_.size()));
+    line.head(kc) = columns.row(r);
+    line.tail(half - kc).setZero();
+    block_rows_.push_back(r);
+    if (static_cast<Eigen::Index>(block_rows_.size()) == rows_fft_.rows()) flushBackward();
+  }
+  flushBackward();
 }
 
 Surface bandpass(const Surface& surface, const BandpassOptions& options) {

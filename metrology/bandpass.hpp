@@ -15,6 +15,12 @@
 //     are 0 and output.valid = input.valid.
 // Without padding, a sine whose wavelength is an FFT bin of the grid is therefore kept exactly or
 // removed to rounding error (~1e-12 relative).
+// How (issue 19): the 2-D transforms are split into their row and column passes, and only the
+// half-spectrum columns kx < keptColumns() that hold a kept bin are transformed along y (1–10 mm at
+// 0.1 mm pitch: 206 of 1025); rows that are all zero (no valid pixel, fill 0) are not transformed
+// forward, and rows cropped away or without a valid pixel are not transformed back. The same DFT
+// as a full 2-D FFT, with other rounding: the output differs from FFTW's 2-D plan by ~1e-16 of
+// the largest height (bandpass_test.cpp bounds it by 1e-13).
 
 #include "metrology/fft.hpp"
 #include "metrology/surface.hpp"
@@ -73,15 +79,24 @@ class BandpassFilter {
   [[nodiscard]] const BandpassOptions& options() const { return options_; }
   /// Number of half-spectrum bins kept (diagnostic).
   [[nodiscard]] Eigen::Index keptBins() const { return kept_bins_; }
+  /// Number of leading half-spectrum columns (kx = 0 … keptColumns() − 1) that hold a kept bin,
+  /// the only ones transformed along y (diagnostic; ≥ 1).
+  [[nodiscard]] Eigen::Index keptColumns() const { return kept_cols_; }
 
  private:
+  /// Per half-spectrum row ky, the kept columns [first, last) (the annulus is convex in kx ≥ 0).
+  static std::vector<std::pair<Eigen::Index, Eigen::Index>> keptColumnRanges(
+      Eigen::Index pny, Eigen::Index pnx, double dx_m, double dy_m, const BandpassOptions& o);
+
   BandpassOptions options_;
   Eigen::Index ny_, nx_, pny_, pnx_;
   double dx_m_, dy_m_;
-  Fft2d fft_;
-  /// Per half-spectrum row ky, the kept columns [first, last) (the annulus is convex in kx ≥ 0).
   std::vector<std::pair<Eigen::Index, Eigen::Index>> kept_columns_;
   Eigen::Index kept_bins_ = 0;
+  Eigen::Index kept_cols_ = 1;
+  RowFft rows_fft_;        ///< a block of padded rows: r2c forward, c2r back
+  ColumnFft columns_fft_;  ///< the pny × kept_cols_ leading columns of the half-spectrum
+  std::vector<Eigen::Index> block_rows_;  ///< grid row of each row in the block
 };
 
 /// One-shot band-pass (plans with FFTW_ESTIMATE); see the file comment for the exact steps.

@@ -109,10 +109,12 @@ struct RowFft::Impl {
   double* real = nullptr;
   fftw_complex* spectrum = nullptr;
   fftw_plan plan = nullptr;
+  fftw_plan inverse_plan = nullptr;
 
   ~Impl() {
     std::lock_guard<std::mutex> lock(plannerMutex());
     if (plan) fftw_destroy_plan(plan);
+    if (inverse_plan) fftw_destroy_plan(inverse_plan);
     fftw_free(real);
     fftw_free(spectrum);
   }
@@ -132,11 +134,16 @@ RowFft::RowFft(Eigen::Index rows, Eigen::Index cols, bool measure)
   if (!impl_->real || !impl_->spectrum) throw std::bad_alloc();
   const int n = static_cast<int>(cols);
   std::lock_guard<std::mutex> lock(plannerMutex());
+  const unsigned flags = measure ? FFTW_MEASURE : FFTW_ESTIMATE;
   impl_->plan = fftw_plan_many_dft_r2c(1, &n, static_cast<int>(rows), impl_->real, nullptr, 1,
                                        static_cast<int>(cols), impl_->spectrum, nullptr, 1,
-                                       static_cast<int>(half),
-                                       measure ? FFTW_MEASURE : FFTW_ESTIMATE);
-  if (!impl_->plan) throw std::runtime_error("RowFft: FFTW could not plan a transform of this size");
+                                       static_cast<int>(half), flags);
+  impl_->inverse_plan = fftw_plan_many_dft_c2r(1, &n, static_cast<int>(rows), impl_->spectrum,
+                                               nullptr, 1, static_cast<int>(half), impl_->real,
+                                               nullptr, 1, static_cast<int>(cols), flags);
+  if (!impl_->plan || !impl_->inverse_plan) {
+    throw std::runtime_error("RowFft: FFTW could not plan a transform of this size");
+  }
 }
 
 RowFft::~RowFft() = default;
@@ -165,6 +172,58 @@ Eigen::Map<ComplexGrid> RowFft::spectrumBuffer() {
                                  impl_->rows, impl_->cols / 2 + 1);
 }
 void RowFft::executeForward() { fftw_execute(impl_->plan); }
+void RowFft::executeInverse() { fftw_execute(impl_->inverse_plan); }
+
+struct ColumnFft::Impl {
+  Eigen::Index rows = 0;
+  Eigen::Index cols = 0;
+  fftw_complex* data = nullptr;
+  fftw_plan forward_plan = nullptr;
+  fftw_plan backward_plan = nullptr;
+
+  ~Impl() {
+    std::lock_guard<std::mutex> lock(plannerMutex());
+    if (forward_plan) fftw_destroy_plan(forward_plan);
+    if (backward_plan) fftw_destroy_plan(backward_plan);
+    fftw_free(data);
+  }
+};
+
+ColumnFft::ColumnFft(Eigen::Index rows, Eigen::Index cols, bool measure)
+    : impl_(std::make_unique<Impl>()) {
+  if (rows < 1 || cols < 1) {
+    throw std::invalid_argument("ColumnFft: size must be at least 1 x 1, got " +
+                                std::to_string(rows) + " x " + std::to_string(cols));
+  }
+  impl_->rows = rows;
+  impl_->cols = cols;
+  impl_->data = fftw_alloc_complex(static_cast<std::size_t>(rows * cols));
+  if (!impl_->data) throw std::bad_alloc();
+  const int n = static_cast<int>(rows);
+  const int howmany = static_cast<int>(cols);
+  const unsigned flags = measure ? FFTW_MEASURE : FFTW_ESTIMATE;
+  std::lock_guard<std::mutex> lock(plannerMutex());
+  impl_->forward_plan = fftw_plan_many_dft(1, &n, howmany, impl_->data, nullptr, howmany, 1,
+                                           impl_->data, nullptr, howmany, 1, FFTW_FORWARD, flags);
+  impl_->backward_plan = fftw_plan_many_dft(1, &n, howmany, impl_->data, nullptr, howmany, 1,
+                                            impl_->data, nullptr, howmany, 1, FFTW_BACKWARD, flags);
+  if (!impl_->forward_plan || !impl_->backward_plan) {
+    throw std::runtime_error("ColumnFft: FFTW could not plan a transform of this size");
+  }
+}
+
+ColumnFft::~ColumnFft() = default;
+ColumnFft::ColumnFft(ColumnFft&&) noexcept = default;
+ColumnFft& ColumnFft::operator=(ColumnFft&&) noexcept = default;
+
+Eigen::Index ColumnFft::rows() const { return impl_->rows; }
+Eigen::Index ColumnFft::cols() const { return impl_->cols; }
+Eigen::Map<ComplexGrid> ColumnFft::buffer() {
+  return Eigen::Map<ComplexGrid>(reinterpret_cast<std::complex<double>*>(impl_->data),
+                                 impl_->rows, impl_->cols);
+}
+void ColumnFft::executeForward() { fftw_execute(impl_->forward_plan); }
+void ColumnFft::executeBackward() { fftw_execute(impl_->backward_plan); }
 
 double fftFrequency(Eigen::Index k, Eigen::Index n, double d) {
   assert(n > 0 && d > 0);

@@ -67,10 +67,39 @@ class RowFft {
 
   /// Transforms every row of `in` (rows() × cols()) into `out` (rows() × (cols()/2+1); resized).
   void forward(const Eigen::Ref<const RealGrid>& in, ComplexGrid& out);
-  /// Zero-copy use as for Fft2d: write realBuffer(), executeForward(), read spectrumBuffer().
+  /// Zero-copy use as for Fft2d: write realBuffer(), executeForward(), read spectrumBuffer();
+  /// or write spectrumBuffer(), executeInverse() (row-wise c2r, unnormalised: inverse(forward(x))
+  /// = cols·x; it destroys the spectrum, as FFTW's c2r does), read realBuffer().
   Eigen::Map<RealGrid> realBuffer();
   Eigen::Map<ComplexGrid> spectrumBuffer();
   void executeForward();
+  void executeInverse();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Batched in-place 1-D complex FFTs along the columns of a rows × cols complex grid (row-major,
+/// its own aligned buffer): forward X(k, c) = Σ_r x(r, c) e^{−2πi kr/rows}, backward with +i.
+/// Unnormalised. With RowFft it makes a 2-D transform that computes only some columns of the
+/// half-spectrum (the band-pass keeps a few). Same threading rules as Fft2d.
+class ColumnFft {
+ public:
+  /// Plans `cols` transforms of length `rows` (both ≥ 1); `measure` as for Fft2d.
+  ColumnFft(Eigen::Index rows, Eigen::Index cols, bool measure = false);
+  ~ColumnFft();
+  ColumnFft(const ColumnFft&) = delete;
+  ColumnFft& operator=(const ColumnFft&) = delete;
+  ColumnFft(ColumnFft&&) noexcept;
+  ColumnFft& operator=(ColumnFft&&) noexcept;
+
+  [[nodiscard]] Eigen::Index rows() const;
+  [[nodiscard]] Eigen::Index cols() const;
+  /// The grid the transforms work on, in place.
+  Eigen::Map<ComplexGrid> buffer();
+  void executeForward();
+  void executeBackward();
 
  private:
   struct Impl;

@@ -1,12 +1,14 @@
 // FFT band-pass (bandpass.hpp): keeps exactly the bins in [1, 10] mm, restores the mask.
 #include "metrology/aperture.hpp"
 #include "metrology/bandpass.hpp"
+#include "metrology/fft.hpp"
 #include "metrology/statistics.hpp"
 #include "metrology/surface.hpp"
 
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <random>
 #include <vector>
@@ -40,6 +42,40 @@ Grid waves(const std::vector<Wave>& list) {
     }
   }
   return z;
+}
+
+// The band-pass as bandpass.hpp states it, step by step through one full 2-D FFT pair (the
+// filter's implementation before issue 19 split the passes): fill, pad, r2c, keep the bins of
+// the annulus, c2r, crop, restore the mask.
+Surface referenceBandpass(const Surface& in, const BandpassOptions& o) {
+  const Eigen::Index pny = in.ny() * o.pad_factor;
+  const Eigen::Index pnx = in.nx() * o.pad_factor;
+  const Eigen::Index n_valid = in.valid.count();
+  const double fill = o.fill == BandpassOptions::Fill::kValidMean && n_valid > 0
+                          ? in.valid.select(in.height_m, 0.0).sum() / static_cast<double>(n_valid)
+                          : 0.0;
+  Fft2d fft(pny, pnx);
+  auto real = fft.realBuffer();
+  real.setConstant(fill);
+  real.topLeftCorner(in.ny(), in.nx()) = in.valid.select(in.height_m, fill);
+  fft.executeForward();
+  auto spectrum = fft.spectrumBuffer();
+  const double f_lo = std::isinf(o.high_wavelength_m) ? 0.0 : 1.0 / o.high_wavelength_m;
+  const double f_hi = 1.0 / o.low_wavelength_m;
+  for (Eigen::Index ky = 0; ky < pny; ++ky) {
+    for (Eigen::Index kx = 0; kx < spectrum.cols(); ++kx) {
+      const double fx = fftFrequency(kx, pnx, in.dx_m);
+      const double fy = fftFrequency(ky, pny, in.dy_m);
+      const double f2 = fx * fx + fy * fy;
+      const bool keep =
+          f2 > 0.0 && f2 >= f_lo * f_lo * (1.0 - 1e-9) && f2 <= f_hi * f_hi * (1.0 + 1e-9);
+      spectrum(ky, kx) = keep ? spectrum(ky, kx) / static_cast<double>(pny * pnx) : 0.0;
+    }
+  }
+  fft.executeInverse();
+  Surface out = in;
+  out.height_m = in.valid.select(real.topLeftCorner(in.ny(), in.nx()), 0.0);
+  return out;
 }
 
 }  // namespace
@@ -113,6 +149,49 @@ TEST_CASE("bandpass restores the mask; fill and padding options", "[bandpass]") 
       const Statistics st = statistics(out, inner);
       CHECK(st.rms_m == Approx(10e-9 / std::sqrt(2.0)).epsilon(0.15));
     }
+  }
+}
+
+TEST_CASE("bandpass with split passes equals the full 2-D FFT pair to rounding", "[bandpass]") {
+  struct Case {
+    Eigen::Index nx, ny;
+    double dx, dy;
+    double low, high;
+    int pad;
+    BandpassOptions::Fill fill;
+  };
+  const double inf = std::numeric_limits<double>::infinity();
+  const std::vector<Case> cases = {
+      {256, 256, 0.1e-3, 0.1e-3, 1e-3, 10e-3, 1, BandpassOptions::Fill::kZero},      // paper
+      {201, 160, 0.25e-3, 0.3e-3, 1e-3, 10e-3, 1, BandpassOptions::Fill::kZero},     // odd, dx≠dy
+      {97, 101, 0.4e-3, 0.4e-3, 1e-3, 10e-3, 2, BandpassOptions::Fill::kValidMean},  // padded
+      {120, 64, 0.2e-3, 0.2e-3, 0.4e-3, inf, 1, BandpassOptions::Fill::kValidMean},  // all columns
+      {64, 90, 0.5e-3, 0.5e-3, 2e-3, 20e-3, 3, BandpassOptions::Fill::kZero},
+  };
+  for (const Case& c : cases) {
+    CAPTURE(c.nx, c.ny, c.pad);
+    Surface s = makeCenteredSurface(c.nx, c.ny, c.dx, c.dy);
+    std::mt19937_64 rng(static_cast<std::uint64_t>(c.nx));
+    std::normal_distribution<double> normal(0.0, 5e-9);
+    for (Eigen::Index i = 0; i < s.height_m.size(); ++i) s.height_m.data()[i] = 3e-9 + normal(rng);
+    // A disk narrower than the map: whole rows without a valid pixel above and below it.
+    s.valid = circularMask(s, {0.0, 0.0}, 0.8 * static_cast<double>(std::min(c.nx, c.ny)) * c.dx);
+    BandpassOptions o;
+    o.low_wavelength_m = c.low;
+    o.high_wavelength_m = c.high;
+    o.pad_factor = c.pad;
+    o.fill = c.fill;
+    BandpassFilter filter(s.ny(), s.nx(), s.dx_m, s.dy_m, o);
+    Surface out;
+    filter.apply(s, out);
+    const Surface ref = referenceBandpass(s, o);
+    CHECK((out.valid == s.valid).all());
+    CHECK((out.valid || out.height_m == 0.0).all());
+    const double scale = s.height_m.abs().maxCoeff();
+    CHECK((out.height_m - ref.height_m).abs().maxCoeff() <= 1e-13 * scale);
+    CHECK(out.height_m.abs().maxCoeff() > 1e-3 * scale);          // and not trivially zero
+    if (c.nx == 256) CHECK(filter.keptColumns() < c.nx / 4);      // 1-10 mm at 0.1 mm: 27 of 129
+    if (std::isinf(c.high)) CHECK(filter.keptColumns() == c.nx * c.pad / 2 + 1);
   }
 }
 
