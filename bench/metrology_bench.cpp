@@ -61,6 +61,7 @@ BENCHMARK(BM_FftwForwardInverse2048)->Unit(benchmark::kMillisecond)->UseRealTime
 // is side by side.
 void BM_BandpassStatsPsd2048(benchmark::State& state) {
   const mt::Surface& map = testMap();
+  mt::Fft2d floor(kN, kN, /*measure=*/true);  // planned first, as BM_FftwForwardInverse2048
   mt::BandpassFilter filter(kN, kN, kDx, kDx, mt::BandpassOptions{}, /*measure_plan=*/true);
   const mt::Mask aperture = mt::circularMask(map, {0.0, 0.0}, 160e-3);
   mt::Psd1dEngine psd_engine(kN, kN);
@@ -69,7 +70,7 @@ void BM_BandpassStatsPsd2048(benchmark::State& state) {
   // the timed passes show the steady state of a planned, reused pipeline.
   filter.apply(map, filtered);
   benchmark::DoNotOptimize(psd_engine.compute(filtered, aperture).psd_m2m.data());
-  smoothsim::bench::againstFftwFloor(state, map.height_m, /*measure=*/true, [&] {
+  smoothsim::bench::againstFftwFloor(state, floor, map.height_m, [&] {
     filter.apply(map, filtered);
     const mt::Statistics st = mt::statistics(filtered, aperture);
     const mt::Psd1d psd = psd_engine.compute(filtered, aperture);
@@ -84,10 +85,11 @@ BENCHMARK(BM_BandpassStatsPsd2048)->Unit(benchmark::kMillisecond)->UseManualTime
 // side.
 void BM_BandpassVsFftw2048(benchmark::State& state) {
   const mt::Surface& map = testMap();
+  mt::Fft2d floor(kN, kN, /*measure=*/true);
   mt::BandpassFilter filter(kN, kN, kDx, kDx, mt::BandpassOptions{}, /*measure_plan=*/true);
   mt::Surface filtered;
   filter.apply(map, filtered);  // warm-up (first touch of the buffers)
-  smoothsim::bench::againstFftwFloor(state, map.height_m, /*measure=*/true, [&] {
+  smoothsim::bench::againstFftwFloor(state, floor, map.height_m, [&] {
     filter.apply(map, filtered);
     benchmark::DoNotOptimize(filtered.height_m.data());
   });
