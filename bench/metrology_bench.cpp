@@ -1,6 +1,7 @@
 // Metrology core speed (issue 3): band-pass + statistics + 1-D PSD of a 2048 × 2048 map against
 // the FFTW floor (one forward + one inverse 2-D real FFT of the same size, planned once).
-// Target: pipeline < 0.5 s and pipeline / floor ≤ 3. Numbers go into BENCHMARKS.md.
+// Target: pipeline < 0.5 s and pipeline / floor ≤ 1.5 (issue 19 item 4; issue 3 asked ≤ 3).
+// Numbers go into BENCHMARKS.md.
 #include "common/random.hpp"
 #include "common/units.hpp"
 #include "metrology/aperture.hpp"

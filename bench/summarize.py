@@ -71,7 +71,7 @@ FIGURES = [
          value=("metrology_bench", r"BM_BandpassStatsPsd2048\b", "ours_ms", 1.0),
          peer="raw r2c + c2r 2048^2 (floor), same iteration",
          peer_value=("metrology_bench", r"BM_BandpassStatsPsd2048\b", "floor_ms", 1.0),
-         note="target ratio <= 3, < 500 ms; CPU ratio {cpu_ratio:.2f}"),
+         note="target ratio <= 1.5 (issue 19), < 500 ms; PSD inside the aperture; CPU ratio {cpu_ratio:.2f}"),
     # --- calibration vs Ceres (details in the second table) -----------------------------------
     *[dict(figure=f"{who} on {case}", unit="ms (CPU)",
            value=("ceres_bench", rf"BM_CeresVsOurs_{bm}\b", f"{key}_cpu_ms", 1.0),

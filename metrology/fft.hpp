@@ -1,5 +1,6 @@
 #pragma once
-// RAII wrapper over FFTW 2-D real<->complex plans (STYLE.md §11). FFTW stays private to fft.cpp.
+// RAII wrappers over FFTW plans (STYLE.md §11): 2-D real<->complex, batched 1-D along rows (real)
+// and along columns (complex). FFTW stays private to fft.cpp.
 // Plan once, execute many times. Planning is not thread-safe (guarded by a global mutex inside);
 // execute() on distinct plans is.
 
