@@ -19,8 +19,9 @@
 // half-spectrum columns kx < keptColumns() that hold a kept bin are transformed along y (1–10 mm at
 // 0.1 mm pitch: 206 of 1025); rows that are all zero (no valid pixel, fill 0) are not transformed
 // forward, and rows cropped away or without a valid pixel are not transformed back. The same DFT
-// as a full 2-D FFT, with other rounding: the output differs from FFTW's 2-D plan by ~1e-16 of
-// the largest height (bandpass_test.cpp bounds it by 1e-13).
+// as a full 2-D FFT, with other rounding: the output differs from FFTW's 2-D plan by rounding
+// (bandpass_test.cpp bounds it by 1e-13 of the largest height; the numbers of `experiment run
+// all` moved by at most 6e-15 relative, BENCHMARKS.md).
 
 #include "metrology/fft.hpp"
 #include "metrology/surface.hpp"
