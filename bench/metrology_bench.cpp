@@ -1,6 +1,7 @@
 // Metrology core speed (issue 3): band-pass + statistics + 1-D PSD of a 2048 × 2048 map against
 // the FFTW floor (one forward + one inverse 2-D real FFT of the same size, planned once).
-// Target: pipeline < 0.5 s and pipeline / floor ≤ 3. Numbers go into BENCHMARKS.md.
+// Target: pipeline < 0.5 s and pipeline / floor ≤ 1.5 (issue 19 item 4; issue 3 asked ≤ 3).
+// Numbers go into BENCHMARKS.md.
 #include "common/random.hpp"
 #include "common/units.hpp"
 #include "metrology/aperture.hpp"
@@ -56,9 +57,12 @@ void BM_FftwForwardInverse2048(benchmark::State& state) {
 BENCHMARK(BM_FftwForwardInverse2048)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // Band-pass (planned once, applied per iteration) + PV/rms/mean over the aperture + 1-D PSD
-// over rows; the floor is measured in the same iteration, so the ratio is side by side.
+// over rows of the band-passed surface inside the aperture (what evaluate does with the paper's
+// settings and PsdSource::kEvaluated); the floor is measured in the same iteration, so the ratio
+// is side by side.
 void BM_BandpassStatsPsd2048(benchmark::State& state) {
   const mt::Surface& map = testMap();
+  mt::Fft2d floor(kN, kN, /*measure=*/true);  // planned first, as BM_FftwForwardInverse2048
   mt::BandpassFilter filter(kN, kN, kDx, kDx, mt::BandpassOptions{}, /*measure_plan=*/true);
   const mt::Mask aperture = mt::circularMask(map, {0.0, 0.0}, 160e-3);
   mt::Psd1dEngine psd_engine(kN, kN);
@@ -66,11 +70,11 @@ void BM_BandpassStatsPsd2048(benchmark::State& state) {
   // Warm-up: the first pass touches the fresh buffers (page faults are slow on these machines);
   // the timed passes show the steady state of a planned, reused pipeline.
   filter.apply(map, filtered);
-  benchmark::DoNotOptimize(psd_engine.compute(filtered).psd_m2m.data());
-  smoothsim::bench::againstFftwFloor(state, map.height_m, /*measure=*/true, [&] {
+  benchmark::DoNotOptimize(psd_engine.compute(filtered, aperture).psd_m2m.data());
+  smoothsim::bench::againstFftwFloor(state, floor, map.height_m, [&] {
     filter.apply(map, filtered);
     const mt::Statistics st = mt::statistics(filtered, aperture);
-    const mt::Psd1d psd = psd_engine.compute(filtered);
+    const mt::Psd1d psd = psd_engine.compute(filtered, aperture);
     benchmark::DoNotOptimize(st.rms_m);
     benchmark::DoNotOptimize(psd.psd_m2m.data());
   });
@@ -82,10 +86,11 @@ BENCHMARK(BM_BandpassStatsPsd2048)->Unit(benchmark::kMillisecond)->UseManualTime
 // side.
 void BM_BandpassVsFftw2048(benchmark::State& state) {
   const mt::Surface& map = testMap();
+  mt::Fft2d floor(kN, kN, /*measure=*/true);
   mt::BandpassFilter filter(kN, kN, kDx, kDx, mt::BandpassOptions{}, /*measure_plan=*/true);
   mt::Surface filtered;
   filter.apply(map, filtered);  // warm-up (first touch of the buffers)
-  smoothsim::bench::againstFftwFloor(state, map.height_m, /*measure=*/true, [&] {
+  smoothsim::bench::againstFftwFloor(state, floor, map.height_m, [&] {
     filter.apply(map, filtered);
     benchmark::DoNotOptimize(filtered.height_m.data());
   });
