@@ -103,6 +103,32 @@ Eigen::Map<ComplexGrid> Fft2d::spectrumBuffer() {
 void Fft2d::executeForward() { fftw_execute(impl_->forward_plan); }
 void Fft2d::executeInverse() { fftw_execute(impl_->inverse_plan); }
 
+void Fft2d::executeForwardFrom(const Eigen::Ref<const RealGrid>& in) {
+  if (in.rows() != impl_->ny || in.cols() != impl_->nx) {
+    throw std::invalid_argument("Fft2d::executeForwardFrom: expected " + std::to_string(impl_->ny) +
+                                " x " + std::to_string(impl_->nx) + ", got " +
+                                std::to_string(in.rows()) + " x " + std::to_string(in.cols()));
+  }
+  // FFTW's r2c never writes its input out of place (FFTW_PRESERVE_INPUT is the r2c default), so
+  // the const_cast only satisfies the C signature.
+  double* data = const_cast<double*>(in.data());
+  if (in.outerStride() != impl_->nx || fftw_alignment_of(data) != fftw_alignment_of(impl_->real)) {
+    realBuffer() = in;
+    data = impl_->real;
+  }
+  fftw_execute_dft_r2c(impl_->forward_plan, data, impl_->spectrum);
+}
+
+void Fft2d::executeInverseInto(RealGrid& out) {
+  out.resize(impl_->ny, impl_->nx);
+  if (fftw_alignment_of(out.data()) != fftw_alignment_of(impl_->real)) {
+    fftw_execute(impl_->inverse_plan);
+    out = realBuffer();
+    return;
+  }
+  fftw_execute_dft_c2r(impl_->inverse_plan, impl_->spectrum, out.data());
+}
+
 struct RowFft::Impl {
   Eigen::Index rows = 0;
   Eigen::Index cols = 0;

@@ -43,6 +43,17 @@ class Fft2d {
   Eigen::Map<ComplexGrid> spectrumBuffer();
   void executeForward();
   void executeInverse();
+  /// executeForward() reading `in` (rows() × cols()) instead of realBuffer(): the same plan on
+  /// the caller's array (FFTW's new-array execute), so the spectrum is the one executeForward()
+  /// gives for the same values, bit for bit, without the copy into realBuffer(). `in` is not
+  /// modified (FFTW preserves an out-of-place r2c input); realBuffer() is left as it was unless
+  /// `in` is not contiguous or its SIMD alignment differs from the buffer's, in which case `in`
+  /// is copied into it first. Throws std::invalid_argument on a size mismatch.
+  void executeForwardFrom(const Eigen::Ref<const RealGrid>& in);
+  /// executeInverse() writing into `out` (resized to rows() × cols()) instead of realBuffer(),
+  /// which is left as it was (unless `out`'s alignment differs: then realBuffer() is used and
+  /// copied). Destroys the spectrum, as executeInverse() does.
+  void executeInverseInto(RealGrid& out);
 
  private:
   struct Impl;
