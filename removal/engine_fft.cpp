@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <map>
 #include <memory>
@@ -16,10 +17,10 @@ namespace {
 using detail::Grid;
 using metrology::ComplexGrid;
 
-/// Places a kernel image into an ny × nx grid with its centre at (0, 0), wrapped.
-Grid wrapKernel(const Grid& image, Eigen::Index half_x, Eigen::Index half_y, Eigen::Index ny,
-                Eigen::Index nx) {
-  Grid g = Grid::Zero(ny, nx);
+/// Places a kernel image into the grid `g` (zeroed first) with its centre at (0, 0), wrapped.
+void wrapKernel(const Grid& image, Eigen::Index half_x, Eigen::Index half_y, Eigen::Map<Grid> g) {
+  const Eigen::Index ny = g.rows(), nx = g.cols();
+  g.setZero();
   for (Eigen::Index iy = 0; iy < image.rows(); ++iy) {
     const Eigen::Index y = ((iy - half_y) % ny + ny) % ny;
     for (Eigen::Index ix = 0; ix < image.cols(); ++ix) {
@@ -27,6 +28,13 @@ Grid wrapKernel(const Grid& image, Eigen::Index half_x, Eigen::Index half_y, Eig
       g(y, x) += image(iy, ix);
     }
   }
+}
+
+/// The image with a border of one zero pixel on every side (reads one pixel beyond the image
+/// then need no bounds check and add exactly 0).
+Grid zeroBordered(const Grid& image) {
+  Grid g = Grid::Zero(image.rows() + 2, image.cols() + 2);
+  g.block(1, 1, image.rows(), image.cols()) = image;
   return g;
 }
 
@@ -45,16 +53,16 @@ struct BoxPlan {
           double dA)
       : fft(ny, nx, measure) {
     const double inv_n = 1.0 / static_cast<double>(ny * nx);
-    k_hat = spectrum(wrapKernel(k.speed_weight, k.half_x, k.half_y, ny, nx)) * inv_n;
+    k_hat = spectrum(k.speed_weight, k) * inv_n;
     if (tilt) {
-      kx_hat = spectrum(wrapKernel(k.speed_weight_x, k.half_x, k.half_y, ny, nx)) * inv_n;
-      ky_hat = spectrum(wrapKernel(k.speed_weight_y, k.half_x, k.half_y, ny, nx)) * inv_n;
+      kx_hat = spectrum(k.speed_weight_x, k) * inv_n;
+      ky_hat = spectrum(k.speed_weight_y, k) * inv_n;
     }
-    chi_conj = spectrum(wrapKernel(k.weight, k.half_x, k.half_y, ny, nx)).conjugate() *
-               (inv_n * dA);
+    chi_conj = spectrum(k.weight, k).conjugate() * (inv_n * dA);
   }
-  ComplexGrid spectrum(const Grid& g) {
-    fft.realBuffer() = g;
+  /// The spectrum of a kernel image wrapped onto the box (in the plan's buffer).
+  Eigen::Map<ComplexGrid> spectrum(const Grid& image, const PadKernel& k) {
+    wrapKernel(image, k.half_x, k.half_y, fft.realBuffer());
     fft.executeForward();
     return fft.spectrumBuffer();
   }
@@ -72,31 +80,29 @@ class FftEngine {
         fft_(st.canvas.ny, st.canvas.nx, options.engine.fft_measure),
         transfer_(detail::plateTransferSpectrum(options.tool, st.canvas)),
         h_u_(fft_.realBuffer()),
-        tilt_(st.prepared.any_tilt) {
+        tilt_(st.prepared.any_tilt),
+        weight_bordered_(zeroBordered(kernel_.weight)),
+        speed_bordered_(zeroBordered(kernel_.speed_weight)) {
     const detail::Canvas& c = st.canvas;
     const PadKernel& k = kernel_;
     const double inv_n = 1.0 / static_cast<double>(c.nx * c.ny);
     const double dA = c.dx * c.dy;
-    auto forward = [&](const Grid& g) {
-      fft_.realBuffer() = g;
+    // Correlations of the valid map with χ, ρ_x χ, ρ_y χ on the canvas, in the plan's buffers.
+    fft_.executeForwardFrom(c.valid);
+    const ComplexGrid valid_hat = fft_.spectrumBuffer();
+    auto correlate = [&](const Grid& image, Grid& out) {
+      wrapKernel(image, k.half_x, k.half_y, fft_.realBuffer());
       fft_.executeForward();
-      ++st.summary.fft_executions;
-      return ComplexGrid(fft_.spectrumBuffer());
+      fft_.spectrumBuffer() = valid_hat * fft_.spectrumBuffer().conjugate() * (inv_n * dA);
+      fft_.executeInverseInto(out);
     };
-    auto inverse = [&](const ComplexGrid& spectrum) {
-      fft_.spectrumBuffer() = spectrum;
-      fft_.executeInverse();
-      ++st.summary.fft_executions;
-      return Grid(fft_.realBuffer());
-    };
-    const ComplexGrid valid_hat = forward(c.valid);
-    const ComplexGrid chi = forward(wrapKernel(k.weight, k.half_x, k.half_y, c.ny, c.nx));
-    area_ = inverse(valid_hat * chi.conjugate() * (inv_n * dA));
+    st.summary.fft_executions += 1;
+    correlate(k.weight, area_);
+    st.summary.fft_executions += 2;
     if (tilt_) {
-      const ComplexGrid wx = forward(wrapKernel(k.weight_x, k.half_x, k.half_y, c.ny, c.nx));
-      const ComplexGrid wy = forward(wrapKernel(k.weight_y, k.half_x, k.half_y, c.ny, c.nx));
-      moment_x_ = inverse(valid_hat * wx.conjugate() * (inv_n * dA));
-      moment_y_ = inverse(valid_hat * wy.conjugate() * (inv_n * dA));
+      correlate(k.weight_x, moment_x_);
+      correlate(k.weight_y, moment_y_);
+      st.summary.fft_executions += 4;
     }
     const Eigen::Index ty = (c.ny + kTile - 1) / kTile, tx = (c.nx + kTile - 1) / kTile;
     tile_min_.setConstant(ty, tx, std::numeric_limits<double>::infinity());
@@ -168,13 +174,16 @@ class FftEngine {
     }
   }
 
-  /// Lower bound of q over the pad pixels of the pixel box [x0, x1] × [y0, y1] (h_u ≥ hmin
-  /// there): base + k_w·hmin + the smallest tilt lever at the box corners; +∞ if no pixel of the
-  /// box is within the pad's reach.
-  /// One pixel of the low-pressure tail of a footprint.
+  /// One valid pixel of a scanned tile of the footprint.
   struct TailPixel {
-    Eigen::Index iy, ix;
-    double a, b, q;  ///< χ and K blended at the pixel, full-contact pressure q [Pa]
+    double q;             ///< full-contact pressure q [Pa]
+    std::int32_t iy, ix;  ///< canvas pixel
+  };
+  /// boxBound's terms of one tile column (x) or row (y): the pixel span, the squared distance
+  /// of its nearest pixel from the pad centre [m²] and its smallest tilt lever [Pa].
+  struct TileSpan {
+    Eigen::Index lo, hi;
+    double near2, lever;
   };
   /// A tile of the footprint (its pixels enter the tail once tau exceeds the bound).
   struct TileBox {
@@ -212,19 +221,21 @@ class FftEngine {
            std::min(f.g.y() * ry0, f.g.y() * ry1);
   }
 
-  /// χ and K of the point's bilinearly blended kernel at canvas pixel (iy, ix).
-  void blend(const PointField& f, Eigen::Index iy, Eigen::Index ix, double* a, double* b) const {
-    const PadKernel& k = kernel_;
-    for (int cy = 0; cy < 2; ++cy) {
-      const Eigen::Index ky = iy - (f.iy0 + cy) + k.half_y;
-      if (ky < 0 || ky >= k.weight.rows()) continue;
-      for (int cx = 0; cx < 2; ++cx) {
-        const Eigen::Index kx = ix - (f.ix0 + cx) + k.half_x;
-        if (kx < 0 || kx >= k.weight.cols()) continue;
-        *a += f.w[cy][cx] * k.weight(ky, kx);
-        *b += f.w[cy][cx] * k.speed_weight(ky, kx);
-      }
-    }
+  /// The point's bilinear blend of a kernel image (χ or K, with a zero border: zeroBordered) at
+  /// canvas pixel (iy, ix): Σ w[cy][cx]·image(iy − iy0 − cy, ix − ix0 − cx) in the order cy, cx
+  /// (a tap beyond the image reads the border and adds exactly 0).
+  static double blend(const PointField& f,
+                      const Grid& bordered,
+                      const PadKernel& k,
+                      Eigen::Index iy,
+                      Eigen::Index ix) {
+    const Eigen::Index ky = iy - f.iy0 + k.half_y + 1, kx = ix - f.ix0 + k.half_x + 1;
+    double v = 0.0;
+    v += f.w[0][0] * bordered(ky, kx);
+    v += f.w[0][1] * bordered(ky, kx - 1);
+    v += f.w[1][0] * bordered(ky - 1, kx);
+    v += f.w[1][1] * bordered(ky - 1, kx - 1);
+    return v;
   }
 
   /// Offset c ≤ 0 with Σ χ·max(0, q + c) = F/dA (0 in full contact), solved on the tail of the
@@ -232,7 +243,9 @@ class FftEngine {
   /// increasing with G(0) ≥ 0, so Newton from c = 0 decreases monotonically onto the root (as in
   /// detail::removeExact). A lower bound of q per tile (tile minimum of h_u, tilt lever at the
   /// tile corners) decides full contact without touching the pixels; otherwise tiles are
-  /// scanned lazily so that the tail holds every pad pixel with q < tau, tau ≥ −c. Adds
+  /// scanned lazily so that the tail holds every pad pixel with q < tau, tau ≥ −c; the Newton
+  /// sums run over the tail's pixels with q < tau only (the others cannot lift while −c < tau),
+  /// in scan order, so they add the same terms in the same order as over the whole tail. Adds
   /// −k_p·dt·(q + c)·K on the lifted pixels to correction_ (box coordinates) and returns c;
   /// *partial is set when some pixel lifts; *converged is cleared when the Newton loop stops at
   /// EngineOptions::max_contact_iterations.
@@ -259,16 +272,31 @@ class FftEngine {
     }
     *partial = false;
     if (!maybe_partial) return 0.0;
+    // The fine tiles' bounds: boxBound with its column and row terms computed once each.
     boxes_.clear();
+    auto spans = [](std::vector<TileSpan>& out, Eigen::Index b0, Eigen::Index b1, double centre,
+                    double spacing, double g) {
+      out.clear();
+      for (Eigen::Index t = b0 / kTile; t <= b1 / kTile; ++t) {
+        const Eigen::Index lo = std::max(b0, t * kTile), hi = std::min(b1, t * kTile + kTile - 1);
+        const double r0 = (static_cast<double>(lo) - centre) * spacing;
+        const double r1 = (static_cast<double>(hi) - centre) * spacing;
+        const double near = r0 > 0 ? r0 : (r1 < 0 ? r1 : 0.0);
+        out.push_back({lo, hi, near * near, std::min(g * r0, g * r1)});
+      }
+    };
+    spans(columns_, bx0, bx1, f.centre_px.x(), c.dx, f.g.x());
+    spans(rows_, by0, by1, f.centre_px.y(), c.dy, f.g.y());
     double lowest = std::numeric_limits<double>::infinity();
-    for (Eigen::Index ty = by0 / kTile; ty <= by1 / kTile; ++ty) {
-      const Eigen::Index y0 = std::max(by0, ty * kTile), y1 = std::min(by1, ty * kTile + kTile - 1);
-      for (Eigen::Index tx = bx0 / kTile; tx <= bx1 / kTile; ++tx) {
-        const Eigen::Index x0 = std::max(bx0, tx * kTile);
-        const Eigen::Index x1 = std::min(bx1, tx * kTile + kTile - 1);
-        const double bound = boxBound(f, c, reach, k_w, tile_min_(ty, tx), x0, x1, y0, y1);
-        if (!std::isfinite(bound)) continue;
-        boxes_.push_back({bound, x0, x1, y0, y1});
+    for (std::size_t j = 0; j < rows_.size(); ++j) {
+      const TileSpan& row = rows_[j];
+      const Eigen::Index ty = by0 / kTile + static_cast<Eigen::Index>(j);
+      for (std::size_t i = 0; i < columns_.size(); ++i) {
+        const TileSpan& col = columns_[i];
+        const double hmin = tile_min_(ty, bx0 / kTile + static_cast<Eigen::Index>(i));
+        if (!std::isfinite(hmin) || col.near2 + row.near2 > reach * reach) continue;
+        const double bound = f.base + k_w * hmin + col.lever + row.lever;
+        boxes_.push_back({bound, col.lo, col.hi, row.lo, row.hi});
         lowest = std::min(lowest, bound);
       }
     }
@@ -276,22 +304,39 @@ class FftEngine {
     tail_.clear();
     std::size_t unscanned = boxes_.size();
     double tau = 0.0;
+    // Scans the tiles whose bound is below new_tau into the tail and selects, in tail order,
+    // the pixels that can lift (q < tau; all once every tile is scanned) with χ > 0 as the
+    // candidates of the Newton sums.
     auto extend = [&](double new_tau) {
       tau = new_tau;
+      for (const TileBox& t : boxes_) unscanned -= t.bound < tau ? 1 : 0;
+      const double limit = unscanned > 0 ? tau : std::numeric_limits<double>::infinity();
+      cand_q_.clear();
+      cand_a_.clear();
+      cand_px_.clear();
+      auto select = [&](double q, Eigen::Index iy, Eigen::Index ix) {
+        if (!(q < limit)) return;
+        const double a = blend(f, weight_bordered_, k, iy, ix);
+        if (a <= 0.0) return;
+        cand_q_.push_back(q);
+        cand_a_.push_back(a);
+        cand_px_.push_back({static_cast<std::int32_t>(iy), static_cast<std::int32_t>(ix)});
+      };
+      for (const TailPixel& px : tail_) select(px.q, px.iy, px.ix);
+      const bool keep = unscanned > 0;  // a later extend re-selects from the tail
       for (TileBox& t : boxes_) {
         if (!(t.bound < tau)) continue;
         t.bound = std::numeric_limits<double>::infinity();
-        --unscanned;
         for (Eigen::Index iy = t.y0; iy <= t.y1; ++iy) {
           const double ry = (static_cast<double>(iy) - f.centre_px.y()) * c.dy;
           for (Eigen::Index ix = t.x0; ix <= t.x1; ++ix) {
             if (c.valid(iy, ix) == 0.0) continue;
-            double a = 0.0, b = 0.0;
-            blend(f, iy, ix, &a, &b);
-            if (a <= 0.0) continue;
             const double rx = (static_cast<double>(ix) - f.centre_px.x()) * c.dx;
-            tail_.push_back(
-                {iy, ix, a, b, f.base + k_w * h_u_(iy, ix) + f.g.x() * rx + f.g.y() * ry});
+            const double q = f.base + k_w * h_u_(iy, ix) + f.g.x() * rx + f.g.y() * ry;
+            select(q, iy, ix);
+            if (keep) {
+              tail_.push_back({q, static_cast<std::int32_t>(iy), static_cast<std::int32_t>(ix)});
+            }
           }
         }
       }
@@ -301,11 +346,15 @@ class FftEngine {
     *converged = false;
     for (int iteration = 0; iteration < options_.engine.max_contact_iterations; ++iteration) {
       double g_value = offset * f.sum_a, slope = f.sum_a;
-      for (const TailPixel& px : tail_) {
-        if (px.q + offset < 0.0) {
-          g_value -= px.a * (px.q + offset);
-          slope -= px.a;
-        }
+      const std::size_t n = cand_q_.size();
+      const double* q = cand_q_.data();
+      const double* a = cand_a_.data();
+      for (std::size_t i = 0; i < n; ++i) {
+        // Branch-free: a pixel in contact subtracts exactly +0 (t ≥ 0, a ≥ 0).
+        const double t = q[i] + offset;
+        const double lifts = t < 0.0 ? 1.0 : 0.0;
+        g_value -= a[i] * t * lifts;
+        slope -= a[i] * lifts;
       }
       if (g_value <= 1e-14 * target || slope <= 0.0) {
         *converged = true;
@@ -319,11 +368,13 @@ class FftEngine {
       offset = next;
     }
     const double scale = options_.process.preston_m2_per_N * d.dt_s;
-    for (const TailPixel& px : tail_) {
-      if (px.q + offset <= 0.0) {
-        correction_(px.iy - box.y0, px.ix - box.x0) -= scale * (px.q + offset) * px.b;
-        *lifted_a += px.a;
-        *partial = *partial || px.q + offset < 0.0;
+    for (std::size_t i = 0; i < cand_q_.size(); ++i) {
+      const double t = cand_q_[i] + offset;
+      if (t <= 0.0) {
+        const auto [iy, ix] = cand_px_[i];
+        correction_(iy - box.y0, ix - box.x0) -= scale * t * blend(f, speed_bordered_, k, iy, ix);
+        *lifted_a += cand_a_[i];
+        *partial = *partial || t < 0.0;
       }
     }
     return offset;
@@ -381,8 +432,7 @@ class FftEngine {
 
     // The held surface: h_u = T ⊛ h on the canvas; M = Σ valid·h_u·χ(· − g)·dA on the box
     // (input restricted to the region, so the wrap cannot alias).
-    fft_.realBuffer() = st.h;
-    fft_.executeForward();
+    fft_.executeForwardFrom(st.h);
     fft_.spectrumBuffer() *= transfer_;
     fft_.executeInverse();
     fft.realBuffer().setZero();
@@ -391,8 +441,7 @@ class FftEngine {
         c.valid.block(region.y0, region.x0, region.ny, region.nx);
     fft.executeForward();
     fft.spectrumBuffer() *= bp.chi_conj;
-    fft.executeInverse();
-    mean_field_ = fft.realBuffer();
+    fft.executeInverseInto(mean_field_);
     st.summary.fft_executions += 4;
     tileMinima(c, region);
 
@@ -461,32 +510,35 @@ class FftEngine {
 
     // R = k_p·valid·[D_w ⊛ K + D_gx ⊛ ρ_xK + D_gy ⊛ ρ_yK + k_w·h_u·(D_t ⊛ K)] + the lifted-pixel
     // corrections, on the region.
-    fft.realBuffer() = d_w_;
-    fft.executeForward();
-    acc_ = fft.spectrumBuffer() * bp.k_hat;
+    // (The spectra are summed in the order D_w, D_gx, D_gy; the last sum is formed in place.)
+    fft.executeForwardFrom(d_w_);
     if (tilt_) {
-      fft.realBuffer() = d_gx_;
-      fft.executeForward();
+      acc_ = fft.spectrumBuffer() * bp.k_hat;
+      fft.executeForwardFrom(d_gx_);
       acc_ += fft.spectrumBuffer() * bp.kx_hat;
-      fft.realBuffer() = d_gy_;
-      fft.executeForward();
-      acc_ += fft.spectrumBuffer() * bp.ky_hat;
+      fft.executeForwardFrom(d_gy_);
+      fft.spectrumBuffer() = acc_ + fft.spectrumBuffer() * bp.ky_hat;
       st.summary.fft_executions += 2;
+    } else {
+      fft.spectrumBuffer() *= bp.k_hat;
     }
-    fft.spectrumBuffer() = acc_;
-    fft.executeInverse();
-    conv_ = fft.realBuffer().block(ry, rx, region.ny, region.nx);
-    fft.realBuffer() = d_t_;
-    fft.executeForward();
+    fft.executeInverseInto(conv_);
+    fft.executeForwardFrom(d_t_);
     fft.spectrumBuffer() *= bp.k_hat;
     fft.executeInverse();
     st.summary.fft_executions += 4;
-    conv_ = k_p * c.valid.block(region.y0, region.x0, region.ny, region.nx) *
-                (conv_ + k_w * h_u_.block(region.y0, region.x0, region.ny, region.nx) *
-                             fft.realBuffer().block(ry, rx, region.ny, region.nx)) +
-            correction_.block(ry, rx, region.ny, region.nx);
-    st.h.block(region.y0, region.x0, region.ny, region.nx) -= conv_;
-    st.removal.block(region.y0, region.x0, region.ny, region.nx) += conv_;
+    const Eigen::Map<Grid> dt_k = fft.realBuffer();
+    for (Eigen::Index iy = 0; iy < region.ny; ++iy) {
+      const Eigen::Index cy = region.y0 + iy, by = ry + iy;
+      for (Eigen::Index ix = 0; ix < region.nx; ++ix) {
+        const Eigen::Index cx = region.x0 + ix, bx = rx + ix;
+        const double dz =
+            k_p * c.valid(cy, cx) * (conv_(by, bx) + k_w * h_u_(cy, cx) * dt_k(by, bx)) +
+            correction_(by, bx);
+        st.h(cy, cx) -= dz;
+        st.removal(cy, cx) += dz;
+      }
+    }
     for (Grid* g : {&d_w_, &d_t_, &d_gx_, &d_gy_, &correction_}) g->setZero();
   }
 
@@ -501,11 +553,15 @@ class FftEngine {
   Grid area_;                 ///< A(g) = Σ valid·χ(· − g)·dA (canvas)
   Grid moment_x_, moment_y_;  ///< Σ valid·ρ·χ(· − g)·dA (canvas)
   Grid mean_field_;           ///< M on the slice's box
-  Grid conv_;                 ///< the slice's removal on its region
+  Grid conv_;                 ///< D_w ⊛ K + D_gx ⊛ ρ_xK + D_gy ⊛ ρ_yK on the slice's box
   Grid tile_min_, coarse_min_;  ///< h_u minima per fine / coarse tile
   Grid d_w_, d_t_, d_gx_, d_gy_, correction_;  ///< on the slice's box
+  Grid weight_bordered_, speed_bordered_;      ///< χ and K with a zero border (blend)
   std::vector<TileBox> boxes_;
-  std::vector<TailPixel> tail_;
+  std::vector<TileSpan> columns_, rows_;
+  std::vector<TailPixel> tail_;          ///< the scanned pixels of the current point, in scan order
+  std::vector<double> cand_q_, cand_a_;  ///< q and χ of the tail pixels that can lift
+  std::vector<std::pair<std::int32_t, std::int32_t>> cand_px_;  ///< their canvas (iy, ix)
 };
 
 }  // namespace
