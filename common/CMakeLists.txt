@@ -1,8 +1,9 @@
 # smoothsim::common — what every module shares: unit scale factors (units.hpp) and the seeded
 # random source with its normal draws and shuffles (random.hpp), the summary of N realisations
-# with its 95 % intervals (interval.hpp). Pure, first in the module order.
+# with its 95 % intervals (interval.hpp), the huge-page hint for large arrays (huge_pages.hpp).
+# Pure, first in the module order.
 smoothsim_module(NAME common
-  SOURCES random.cpp interval.cpp)
+  SOURCES random.cpp interval.cpp huge_pages.cpp)
 
 # common/io (atomic output files, the HDF5 layer, the output-directory lock) is the io target
 # smoothsim_common_io, listed after common in the top-level SMOOTHSIM_MODULES.

@@ -4,5 +4,5 @@ smoothsim_module(NAME metrology
   SOURCES fft.cpp aperture.cpp zernike.cpp detrend.cpp bandpass.cpp statistics.cpp profile.cpp
           psd.cpp evaluate.cpp resample.cpp harmonic_fill.cpp
   PUBLIC_DEPS Eigen3::Eigen
-  PRIVATE_DEPS PkgConfig::FFTW3)
+  PRIVATE_DEPS smoothsim::common PkgConfig::FFTW3)
 # metrology/io (file formats, PNG maps, plots) is its own module, listed in the top-level order.

@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/huge_pages.hpp"
+
 namespace smoothsim::metrology {
 namespace {
 // FFTW's planner is not thread-safe; only fftw_execute* is (FFTW manual §5.4).
@@ -29,8 +31,8 @@ struct Fft2d::Impl {
     std::lock_guard<std::mutex> lock(plannerMutex());
     if (forward_plan) fftw_destroy_plan(forward_plan);
     if (inverse_plan) fftw_destroy_plan(inverse_plan);
-    fftw_free(real);
-    fftw_free(spectrum);
+    common::freeWithHugePages(real);
+    common::freeWithHugePages(spectrum);
   }
 };
 
@@ -43,8 +45,10 @@ Fft2d::Fft2d(Eigen::Index ny, Eigen::Index nx, bool measure) : impl_(std::make_u
   impl_->nx = nx;
   const std::size_t n_real = static_cast<std::size_t>(ny * nx);
   const std::size_t n_complex = static_cast<std::size_t>(ny * (nx / 2 + 1));
-  impl_->real = fftw_alloc_real(n_real);
-  impl_->spectrum = fftw_alloc_complex(n_complex);
+  // Large buffers on huge pages (common/huge_pages.hpp): far fewer page faults at first use.
+  impl_->real = static_cast<double*>(common::allocateWithHugePages(sizeof(double) * n_real));
+  impl_->spectrum =
+      static_cast<fftw_complex*>(common::allocateWithHugePages(sizeof(fftw_complex) * n_complex));
   if (!impl_->real || !impl_->spectrum) throw std::bad_alloc();
   const unsigned flags = measure ? FFTW_MEASURE : FFTW_ESTIMATE;
   std::lock_guard<std::mutex> lock(plannerMutex());
@@ -119,9 +123,14 @@ void Fft2d::executeForwardFrom(const Eigen::Ref<const RealGrid>& in) {
   fftw_execute_dft_r2c(impl_->forward_plan, data, impl_->spectrum);
 }
 
-void Fft2d::executeInverseInto(RealGrid& out) {
-  out.resize(impl_->ny, impl_->nx);
-  if (fftw_alignment_of(out.data()) != fftw_alignment_of(impl_->real)) {
+void Fft2d::executeInverseInto(Eigen::Ref<RealGrid> out) {
+  if (out.rows() != impl_->ny || out.cols() != impl_->nx) {
+    throw std::invalid_argument("Fft2d::executeInverseInto: expected " + std::to_string(impl_->ny) +
+                                " x " + std::to_string(impl_->nx) + ", got " +
+                                std::to_string(out.rows()) + " x " + std::to_string(out.cols()));
+  }
+  if (out.outerStride() != impl_->nx ||
+      fftw_alignment_of(out.data()) != fftw_alignment_of(impl_->real)) {
     fftw_execute(impl_->inverse_plan);
     out = realBuffer();
     return;

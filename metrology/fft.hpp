@@ -50,10 +50,11 @@ class Fft2d {
   /// `in` is not contiguous or its SIMD alignment differs from the buffer's, in which case `in`
   /// is copied into it first. Throws std::invalid_argument on a size mismatch.
   void executeForwardFrom(const Eigen::Ref<const RealGrid>& in);
-  /// executeInverse() writing into `out` (resized to rows() × cols()) instead of realBuffer(),
-  /// which is left as it was (unless `out`'s alignment differs: then realBuffer() is used and
-  /// copied). Destroys the spectrum, as executeInverse() does.
-  void executeInverseInto(RealGrid& out);
+  /// executeInverse() writing into `out` (rows() × cols()) instead of realBuffer(), which is left
+  /// as it was (unless `out` is not contiguous or its alignment differs: then realBuffer() is
+  /// used and copied). Destroys the spectrum, as executeInverse() does. Throws
+  /// std::invalid_argument on a size mismatch.
+  void executeInverseInto(Eigen::Ref<RealGrid> out);
 
  private:
   struct Impl;

@@ -1,14 +1,15 @@
 #include "removal/engine_common.hpp"
 
-#include <Eigen/Geometry>
+#include <fmt/format.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
 
-#include <fmt/format.h>
+#include "common/huge_pages.hpp"
 
 namespace smoothsim::removal::detail {
 
@@ -20,6 +21,13 @@ Eigen::Index goodFftSize(Eigen::Index n) {
     }
     if (r == 1) return m;
   }
+}
+
+Grid zeroGrid(Eigen::Index ny, Eigen::Index nx) {
+  Grid g;
+  common::resizeWithHugePages(g, ny, nx);
+  g.setZero();
+  return g;
 }
 
 Canvas makeCanvas(const metrology::Surface& surface, double reach_m) {
@@ -34,13 +42,13 @@ Canvas makeCanvas(const metrology::Surface& surface, double reach_m) {
   c.ny = goodFftSize(surface.ny() + 2 * my);
   c.ox = (c.nx - surface.nx()) / 2;
   c.oy = (c.ny - surface.ny()) / 2;
-  c.valid = Grid::Zero(c.ny, c.nx);
+  c.valid = zeroGrid(c.ny, c.nx);
   c.valid.block(c.oy, c.ox, surface.ny(), surface.nx()) = surface.valid.cast<double>();
   return c;
 }
 
 Grid embed(const metrology::Surface& surface, const Canvas& canvas) {
-  Grid g = Grid::Zero(canvas.ny, canvas.nx);
+  Grid g = zeroGrid(canvas.ny, canvas.nx);
   g.block(canvas.oy, canvas.ox, surface.ny(), surface.nx()) =
       surface.valid.select(surface.height_m, 0.0);
   return g;
@@ -100,7 +108,8 @@ Prepared prepareDwells(const SimulationOptions& options, const toolpath::Path& p
 
 Grid plateTransferSpectrum(const Tool& tool, const Canvas& canvas) {
   const Eigen::Index half = canvas.nx / 2 + 1;
-  Grid transfer(canvas.ny, half);
+  Grid transfer;
+  common::resizeWithHugePages(transfer, canvas.ny, half);
   const double inv_n = 1.0 / static_cast<double>(canvas.nx * canvas.ny);
   for (Eigen::Index iy = 0; iy < canvas.ny; ++iy) {
     const double fy = metrology::fftFrequency(iy, canvas.ny, canvas.dy);
@@ -338,11 +347,11 @@ SimulationResult runPasses(
   st.canvas = makeCanvas(initial_surface, reach);
   st.prepared = prepareDwells(options, path, errors, st.canvas);
   st.h = embed(initial_surface, st.canvas);
-  st.removal = Grid::Zero(st.canvas.ny, st.canvas.nx);
+  st.removal = zeroGrid(st.canvas.ny, st.canvas.nx);
   st.summary.engine = type;
 
   SimulationResult result;
-  Grid dwell_canvas = Grid::Zero(st.canvas.ny, st.canvas.nx);
+  Grid dwell_canvas = zeroGrid(st.canvas.ny, st.canvas.nx);
   for (const PreparedDwell& d : st.prepared.dwells) splatDwell(d, st.canvas, dwell_canvas);
 
   const auto& dwells = st.prepared.dwells;

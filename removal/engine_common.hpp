@@ -4,11 +4,15 @@
 // the pass driver. See simulate.hpp for the model.
 
 #include <Eigen/Core>
-
+#include <algorithm>
+#include <cassert>
 #include <functional>
+#include <memory>
+#include <new>
 #include <span>
 #include <vector>
 
+#include "common/huge_pages.hpp"
 #include "metrology/fft.hpp"
 #include "metrology/surface.hpp"
 #include "removal/pad_kernel.hpp"
@@ -20,6 +24,38 @@ using metrology::Grid;
 
 /// Smallest n' ≥ n whose only prime factors are 2, 3, 5, 7 (fast FFTW sizes).
 Eigen::Index goodFftSize(Eigen::Index n);
+
+/// An ny × nx grid of zeros whose memory is advised for huge pages before it is first written
+/// (common/huge_pages.hpp): the engines' canvas and box grids are megabytes each.
+Grid zeroGrid(Eigen::Index ny, Eigen::Index nx);
+
+/// `count` zero-initialised slots of `capacity` values each in one allocation on huge pages
+/// (common/huge_pages.hpp), each viewed as a grid of any shape that fits: engine B's box grids
+/// keep their memory when the slice's box changes size (no new pages to fault in).
+template <class Scalar>
+class GridBlock {
+ public:
+  using Array = Eigen::Array<Scalar, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  GridBlock(int count, Eigen::Index capacity)
+      : capacity_(capacity),
+        data_(static_cast<Scalar*>(common::allocateWithHugePages(
+            sizeof(Scalar) * static_cast<std::size_t>(count * capacity)))) {
+    if (!data_) throw std::bad_alloc();
+    std::fill_n(data_.get(), count * capacity, Scalar(0));
+  }
+  /// Slot i (its first ny·nx ≤ capacity values) as an ny × nx grid.
+  Eigen::Map<Array> view(int i, Eigen::Index ny, Eigen::Index nx) {
+    assert(ny * nx <= capacity_);
+    return Eigen::Map<Array>(data_.get() + i * capacity_, ny, nx);
+  }
+
+ private:
+  struct Free {
+    void operator()(Scalar* p) const { common::freeWithHugePages(p); }
+  };
+  Eigen::Index capacity_;
+  std::unique_ptr<Scalar, Free> data_;
+};
 
 /// The surface grid embedded in a zero-padded canvas large enough that every pad that can touch
 /// a valid pixel lies inside it (so no FFT wrap-around reaches the part).

@@ -9,26 +9,17 @@
 #include <utility>
 #include <vector>
 
+#include "common/huge_pages.hpp"
+#include "removal/box_plan.hpp"
 #include "removal/engine_common.hpp"
 
 namespace smoothsim::removal {
 namespace {
 
+using detail::BoxPlan;
 using detail::Grid;
+using detail::wrapKernel;
 using metrology::ComplexGrid;
-
-/// Places a kernel image into the grid `g` (zeroed first) with its centre at (0, 0), wrapped.
-void wrapKernel(const Grid& image, Eigen::Index half_x, Eigen::Index half_y, Eigen::Map<Grid> g) {
-  const Eigen::Index ny = g.rows(), nx = g.cols();
-  g.setZero();
-  for (Eigen::Index iy = 0; iy < image.rows(); ++iy) {
-    const Eigen::Index y = ((iy - half_y) % ny + ny) % ny;
-    for (Eigen::Index ix = 0; ix < image.cols(); ++ix) {
-      const Eigen::Index x = ((ix - half_x) % nx + nx) % nx;
-      g(y, x) += image(iy, ix);
-    }
-  }
-}
 
 /// The image with a border of one zero pixel on every side (reads one pixel beyond the image
 /// then need no bounds check and add exactly 0).
@@ -43,34 +34,6 @@ struct Rect {
   Eigen::Index y0 = 0, x0 = 0, ny = 0, nx = 0;
 };
 
-/// FFT plan and kernel spectra of one box size. The removal of a slice (and the pad means it
-/// needs) is a convolution local to the slice's footprint region, so it is evaluated on a box
-/// of FFT-friendly size around that region instead of the whole canvas: with box side
-/// ≥ region side, the circular wrap cannot alias inside the region (offsets within the region
-/// are ≤ span + half, aliases ≥ half + 1), and only the region is read back.
-struct BoxPlan {
-  BoxPlan(const PadKernel& k, Eigen::Index ny, Eigen::Index nx, bool measure, bool tilt,
-          double dA)
-      : fft(ny, nx, measure) {
-    const double inv_n = 1.0 / static_cast<double>(ny * nx);
-    k_hat = spectrum(k.speed_weight, k) * inv_n;
-    if (tilt) {
-      kx_hat = spectrum(k.speed_weight_x, k) * inv_n;
-      ky_hat = spectrum(k.speed_weight_y, k) * inv_n;
-    }
-    chi_conj = spectrum(k.weight, k).conjugate() * (inv_n * dA);
-  }
-  /// The spectrum of a kernel image wrapped onto the box (in the plan's buffer).
-  Eigen::Map<ComplexGrid> spectrum(const Grid& image, const PadKernel& k) {
-    wrapKernel(image, k.half_x, k.half_y, fft.realBuffer());
-    fft.executeForward();
-    return fft.spectrumBuffer();
-  }
-  metrology::Fft2d fft;
-  ComplexGrid k_hat, kx_hat, ky_hat;  ///< FFT/N of K, ρ_x K, ρ_y K
-  ComplexGrid chi_conj;               ///< conj(FFT(χ))·dA/N: correlation with the contact weight
-};
-
 /// The whole state of engine B for one run (built on the first pass, when the canvas exists).
 class FftEngine {
  public:
@@ -82,18 +45,23 @@ class FftEngine {
         h_u_(fft_.realBuffer()),
         tilt_(st.prepared.any_tilt),
         weight_bordered_(zeroBordered(kernel_.weight)),
-        speed_bordered_(zeroBordered(kernel_.speed_weight)) {
+        speed_bordered_(zeroBordered(kernel_.speed_weight)),
+        box_grids_(kBoxGrids, st.canvas.ny * st.canvas.nx),
+        acc_block_(1, st.canvas.ny * (st.canvas.nx / 2 + 1)) {
     const detail::Canvas& c = st.canvas;
     const PadKernel& k = kernel_;
     const double inv_n = 1.0 / static_cast<double>(c.nx * c.ny);
     const double dA = c.dx * c.dy;
     // Correlations of the valid map with χ, ρ_x χ, ρ_y χ on the canvas, in the plan's buffers.
     fft_.executeForwardFrom(c.valid);
-    const ComplexGrid valid_hat = fft_.spectrumBuffer();
+    ComplexGrid valid_hat;
+    common::resizeWithHugePages(valid_hat, c.ny, c.nx / 2 + 1);
+    valid_hat = fft_.spectrumBuffer();
     auto correlate = [&](const Grid& image, Grid& out) {
       wrapKernel(image, k.half_x, k.half_y, fft_.realBuffer());
       fft_.executeForward();
       fft_.spectrumBuffer() = valid_hat * fft_.spectrumBuffer().conjugate() * (inv_n * dA);
+      common::resizeWithHugePages(out, c.ny, c.nx);
       fft_.executeInverseInto(out);
     };
     st.summary.fft_executions += 1;
@@ -426,8 +394,12 @@ class FftEngine {
     const Eigen::Index ry = region.y0 - box.y0, rx = region.x0 - box.x0;
     BoxPlan& bp = plan(box.ny, box.nx);
     metrology::Fft2d& fft = bp.fft;
-    for (Grid* g : {&d_w_, &d_t_, &d_gx_, &d_gy_, &correction_}) {
-      if (g->rows() != box.ny || g->cols() != box.nx) *g = Grid::Zero(box.ny, box.nx);
+    // The box grids as views of their slots (zero between slices; re-seated Maps, Eigen's
+    // placement-new idiom).
+    Eigen::Map<Grid>* grids[kBoxGrids] = {&d_w_,        &d_t_,  &d_gx_,       &d_gy_,
+                                          &correction_, &conv_, &mean_field_, &mean_input_};
+    for (int i = 0; i < kBoxGrids; ++i) {
+      new (grids[i]) Eigen::Map<Grid>(box_grids_.view(i, box.ny, box.nx));
     }
 
     // The held surface: h_u = T ⊛ h on the canvas; M = Σ valid·h_u·χ(· − g)·dA on the box
@@ -435,11 +407,11 @@ class FftEngine {
     fft_.executeForwardFrom(st.h);
     fft_.spectrumBuffer() *= transfer_;
     fft_.executeInverse();
-    fft.realBuffer().setZero();
-    fft.realBuffer().block(ry, rx, region.ny, region.nx) =
+    mean_input_.setZero();
+    mean_input_.block(ry, rx, region.ny, region.nx) =
         h_u_.block(region.y0, region.x0, region.ny, region.nx) *
         c.valid.block(region.y0, region.x0, region.ny, region.nx);
-    fft.executeForward();
+    fft.executeForwardFrom(mean_input_);
     fft.spectrumBuffer() *= bp.chi_conj;
     fft.executeInverseInto(mean_field_);
     st.summary.fft_executions += 4;
@@ -513,11 +485,12 @@ class FftEngine {
     // (The spectra are summed in the order D_w, D_gx, D_gy; the last sum is formed in place.)
     fft.executeForwardFrom(d_w_);
     if (tilt_) {
-      acc_ = fft.spectrumBuffer() * bp.k_hat;
+      Eigen::Map<ComplexGrid> acc = acc_block_.view(0, box.ny, box.nx / 2 + 1);
+      acc = fft.spectrumBuffer() * bp.k_hat;
       fft.executeForwardFrom(d_gx_);
-      acc_ += fft.spectrumBuffer() * bp.kx_hat;
+      acc += fft.spectrumBuffer() * bp.kx_hat;
       fft.executeForwardFrom(d_gy_);
-      fft.spectrumBuffer() = acc_ + fft.spectrumBuffer() * bp.ky_hat;
+      fft.spectrumBuffer() = acc + fft.spectrumBuffer() * bp.ky_hat;
       st.summary.fft_executions += 2;
     } else {
       fft.spectrumBuffer() *= bp.k_hat;
@@ -525,9 +498,9 @@ class FftEngine {
     fft.executeInverseInto(conv_);
     fft.executeForwardFrom(d_t_);
     fft.spectrumBuffer() *= bp.k_hat;
-    fft.executeInverse();
+    Eigen::Map<Grid>& dt_k = mean_input_;  // (free again)
+    fft.executeInverseInto(dt_k);
     st.summary.fft_executions += 4;
-    const Eigen::Map<Grid> dt_k = fft.realBuffer();
     for (Eigen::Index iy = 0; iy < region.ny; ++iy) {
       const Eigen::Index cy = region.y0 + iy, by = ry + iy;
       for (Eigen::Index ix = 0; ix < region.nx; ++ix) {
@@ -539,7 +512,7 @@ class FftEngine {
         st.removal(cy, cx) += dz;
       }
     }
-    for (Grid* g : {&d_w_, &d_t_, &d_gx_, &d_gy_, &correction_}) g->setZero();
+    for (Eigen::Map<Grid>* g : {&d_w_, &d_t_, &d_gx_, &d_gy_, &correction_}) g->setZero();
   }
 
   const SimulationOptions& options_;
@@ -549,14 +522,18 @@ class FftEngine {
   Eigen::Map<Grid> h_u_;     ///< T ⊛ h of the held surface: fft_'s real buffer (canvas)
   bool tilt_;
   std::map<std::pair<Eigen::Index, Eigen::Index>, std::unique_ptr<BoxPlan>> plans_;
-  ComplexGrid acc_;
   Grid area_;                 ///< A(g) = Σ valid·χ(· − g)·dA (canvas)
   Grid moment_x_, moment_y_;  ///< Σ valid·ρ·χ(· − g)·dA (canvas)
-  Grid mean_field_;           ///< M on the slice's box
-  Grid conv_;                 ///< D_w ⊛ K + D_gx ⊛ ρ_xK + D_gy ⊛ ρ_yK on the slice's box
   Grid tile_min_, coarse_min_;  ///< h_u minima per fine / coarse tile
-  Grid d_w_, d_t_, d_gx_, d_gy_, correction_;  ///< on the slice's box
-  Grid weight_bordered_, speed_bordered_;      ///< χ and K with a zero border (blend)
+  Grid weight_bordered_, speed_bordered_;  ///< χ and K with a zero border (blend)
+  static constexpr int kBoxGrids = 8;
+  detail::GridBlock<double> box_grids_;  ///< the slots of the box grids below (canvas-sized)
+  detail::GridBlock<std::complex<double>> acc_block_;  ///< the summed removal spectrum
+  // On the slice's box: the splatted distributions, the lifted-pixel corrections, D_w ⊛ K +
+  // D_gx ⊛ ρ_xK + D_gy ⊛ ρ_yK, the pad means M and their input valid·h_u (then D_t ⊛ K).
+  Eigen::Map<Grid> d_w_{nullptr, 0, 0}, d_t_{nullptr, 0, 0}, d_gx_{nullptr, 0, 0};
+  Eigen::Map<Grid> d_gy_{nullptr, 0, 0}, correction_{nullptr, 0, 0}, conv_{nullptr, 0, 0};
+  Eigen::Map<Grid> mean_field_{nullptr, 0, 0}, mean_input_{nullptr, 0, 0};
   std::vector<TileBox> boxes_;
   std::vector<TileSpan> columns_, rows_;
   std::vector<TailPixel> tail_;          ///< the scanned pixels of the current point, in scan order

@@ -69,9 +69,14 @@ TEST_CASE("Fft2d::executeInverseInto equals executeInverse + a copy of realBuffe
 
   fft.spectrumBuffer() = spectrum;
   fft.realBuffer().setConstant(-7.0);
-  RealGrid out;
+  RealGrid out(20, 18);
   fft.executeInverseInto(out);
-  REQUIRE(out.rows() == 20);
-  REQUIRE(out.cols() == 18);
   CHECK((out == reference).all());
+  // A block of a wider grid (not contiguous) takes the copy path.
+  RealGrid wide = RealGrid::Zero(20, 21);
+  fft.spectrumBuffer() = spectrum;
+  fft.executeInverseInto(wide.leftCols(18));
+  CHECK((wide.leftCols(18) == reference).all());
+  CHECK((wide.rightCols(3) == 0.0).all());
+  CHECK_THROWS_AS(fft.executeInverseInto(wide), std::invalid_argument);
 }
