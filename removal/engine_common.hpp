@@ -36,12 +36,16 @@ template <class Scalar>
 class GridBlock {
  public:
   using Array = Eigen::Array<Scalar, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-  GridBlock(int count, Eigen::Index capacity)
-      : capacity_(capacity),
-        data_(static_cast<Scalar*>(common::allocateWithHugePages(
-            sizeof(Scalar) * static_cast<std::size_t>(count * capacity)))) {
+  GridBlock(int count, Eigen::Index capacity) : count_(count) { reserve(capacity); }
+  /// Grows every slot to at least `capacity` values (all of them zero again if it grows).
+  void reserve(Eigen::Index capacity) {
+    if (capacity <= capacity_) return;
+    const Eigen::Index n = static_cast<Eigen::Index>(count_) * capacity;
+    data_.reset(static_cast<Scalar*>(
+        common::allocateWithHugePages(sizeof(Scalar) * static_cast<std::size_t>(n))));
     if (!data_) throw std::bad_alloc();
-    std::fill_n(data_.get(), count * capacity, Scalar(0));
+    std::fill_n(data_.get(), n, Scalar(0));
+    capacity_ = capacity;
   }
   /// Slot i (its first ny·nx ≤ capacity values) as an ny × nx grid.
   Eigen::Map<Array> view(int i, Eigen::Index ny, Eigen::Index nx) {
@@ -53,7 +57,8 @@ class GridBlock {
   struct Free {
     void operator()(Scalar* p) const { common::freeWithHugePages(p); }
   };
-  Eigen::Index capacity_;
+  int count_;
+  Eigen::Index capacity_ = 0;
   std::unique_ptr<Scalar, Free> data_;
 };
 

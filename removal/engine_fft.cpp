@@ -46,8 +46,8 @@ class FftEngine {
         tilt_(st.prepared.any_tilt),
         weight_bordered_(zeroBordered(kernel_.weight)),
         speed_bordered_(zeroBordered(kernel_.speed_weight)),
-        box_grids_(kBoxGrids, st.canvas.ny * st.canvas.nx),
-        acc_block_(1, st.canvas.ny * (st.canvas.nx / 2 + 1)) {
+        box_grids_(kBoxGrids, 0),
+        acc_block_(1, 0) {
     const detail::Canvas& c = st.canvas;
     const PadKernel& k = kernel_;
     const double inv_n = 1.0 / static_cast<double>(c.nx * c.ny);
@@ -398,6 +398,8 @@ class FftEngine {
     // placement-new idiom).
     Eigen::Map<Grid>* grids[kBoxGrids] = {&d_w_,        &d_t_,  &d_gx_,       &d_gy_,
                                           &correction_, &conv_, &mean_field_, &mean_input_};
+    box_grids_.reserve(box.ny * box.nx);
+    acc_block_.reserve(box.ny * (box.nx / 2 + 1));
     for (int i = 0; i < kBoxGrids; ++i) {
       new (grids[i]) Eigen::Map<Grid>(box_grids_.view(i, box.ny, box.nx));
     }
@@ -527,7 +529,7 @@ class FftEngine {
   Grid tile_min_, coarse_min_;  ///< h_u minima per fine / coarse tile
   Grid weight_bordered_, speed_bordered_;  ///< χ and K with a zero border (blend)
   static constexpr int kBoxGrids = 8;
-  detail::GridBlock<double> box_grids_;  ///< the slots of the box grids below (canvas-sized)
+  detail::GridBlock<double> box_grids_;  ///< the slots of the box grids below (grow only)
   detail::GridBlock<std::complex<double>> acc_block_;  ///< the summed removal spectrum
   // On the slice's box: the splatted distributions, the lifted-pixel corrections, D_w ⊛ K +
   // D_gx ⊛ ρ_xK + D_gy ⊛ ρ_yK, the pad means M and their input valid·h_u (then D_t ⊛ K).
