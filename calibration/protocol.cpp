@@ -1,9 +1,12 @@
 #include "calibration/protocol.hpp"
 
+#include "common/parallel_for.hpp"
 #include "common/random.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
+#include <mutex>
 #include <numeric>
 #include <span>
 #include <stdexcept>
@@ -59,6 +62,7 @@ bool ProtocolOptions::IsValid(std::string* error) const {
     return fail(fmt::format("ProtocolOptions.train_fraction = {} must be in (0, 1)", train_fraction));
   }
   if (methods.empty()) return fail("ProtocolOptions.methods is empty");
+  if (threads < 1) return fail(fmt::format("ProtocolOptions.threads = {} must be ≥ 1", threads));
   return problem.IsValid(error);
 }
 
@@ -78,10 +82,8 @@ ComparisonResult runComparison(const kinematics::RobotModel& model,
   }
   common::Rng rng(options.seed);
   ComparisonResult result;
-  std::vector<std::vector<double>> rmse(options.methods.size()), mean(options.methods.size()),
-      max(options.methods.size()), iters(options.methods.size()), conv(options.methods.size()),
-      time(options.methods.size());
-  std::vector<double> bc_rmse, bc_mean, bc_max;
+  // The cases, drawn in order from one random stream: their train/test split, problem and BC.
+  std::vector<std::unique_ptr<const CalibrationProblem>> problems;
   for (int c = 0; c < options.cases; ++c) {
     // Partial Fisher–Yates: the first samples_per_case of a shuffled index list, in drawn order;
     // the first 80 % train, the rest test.
@@ -91,42 +93,59 @@ ComparisonResult runComparison(const kinematics::RobotModel& model,
     CaseResult cr;
     cr.train_indices.assign(idx.begin(), idx.begin() + n_train);
     cr.test_indices.assign(idx.begin() + n_train, idx.begin() + options.samples_per_case);
-    const CalibrationProblem problem(model, pick(measurements, cr.train_indices),
-                                     pick(measurements, cr.test_indices), options.mask,
-                                     options.problem);
-    cr.identifiability = problem.identifiability();
-    for (int k = 0; k < problem.numParameters(); ++k) cr.parameter_names.push_back(problem.parameterName(k));
-    const Eigen::VectorXd zero = Eigen::VectorXd::Zero(problem.numParameters());
-    cr.before_point_errors_m = problem.testErrors(zero);
+    auto problem = std::make_unique<const CalibrationProblem>(
+        model, pick(measurements, cr.train_indices), pick(measurements, cr.test_indices),
+        options.mask, options.problem);
+    cr.identifiability = problem->identifiability();
+    for (int k = 0; k < problem->numParameters(); ++k) cr.parameter_names.push_back(problem->parameterName(k));
+    cr.before_point_errors_m = problem->testErrors(Eigen::VectorXd::Zero(problem->numParameters()));
     cr.before = errorMetrics(cr.before_point_errors_m);
+    if (x_true) cr.true_combinations = problem->combinationsOf(*x_true);
+    cr.methods.resize(options.methods.size());
+    result.cases.push_back(std::move(cr));
+    problems.push_back(std::move(problem));
+  }
+  // Every (case, method) solve: a task writing only its own slot.
+  const std::size_t n_methods = options.methods.size();
+  std::mutex progress_mutex;
+  parallelFor(result.cases.size() * n_methods, options.threads, [&](std::size_t t) {
+    const std::size_t c = t / n_methods, m = t % n_methods;
+    const CalibrationProblem& problem = *problems[c];
+    CaseResult::Method& out = result.cases[c].methods[m];
+    out.x = Eigen::VectorXd::Zero(problem.numParameters());
+    const std::uint64_t seed = options.seed * 1000003ULL + static_cast<std::uint64_t>(c) * 101ULL + m;
+    out.summary = solve(seeded(options.methods[m], seed), problem, &out.x);
+    out.point_errors_m = problem.testErrors(out.x);
+    out.test = errorMetrics(out.point_errors_m);
+    if (x_true) out.combination_error = out.x - result.cases[c].true_combinations;
+    if (options.progress) {
+      std::lock_guard<std::mutex> lock(progress_mutex);
+      options.progress(static_cast<int>(c), out.summary.method, out.summary);
+    }
+  });
+  // The statistics over the cases, per method.
+  std::vector<std::vector<double>> rmse(n_methods), mean(n_methods), max(n_methods),
+      iters(n_methods), conv(n_methods), time(n_methods);
+  std::vector<double> bc_rmse, bc_mean, bc_max;
+  for (const CaseResult& cr : result.cases) {
     bc_rmse.push_back(cr.before.rmse_m);
     bc_mean.push_back(cr.before.mean_m);
     bc_max.push_back(cr.before.max_m);
-    if (x_true) cr.true_combinations = problem.combinationsOf(*x_true);
-    for (std::size_t m = 0; m < options.methods.size(); ++m) {
-      CaseResult::Method out;
-      out.x = zero;
-      const std::uint64_t seed = options.seed * 1000003ULL + static_cast<std::uint64_t>(c) * 101ULL + m;
-      out.summary = solve(seeded(options.methods[m], seed), problem, &out.x);
-      out.point_errors_m = problem.testErrors(out.x);
-      out.test = errorMetrics(out.point_errors_m);
-      if (x_true) out.combination_error = out.x - cr.true_combinations;
+    for (std::size_t m = 0; m < n_methods; ++m) {
+      const CaseResult::Method& out = cr.methods[m];
       rmse[m].push_back(out.test.rmse_m);
       mean[m].push_back(out.test.mean_m);
       max[m].push_back(out.test.max_m);
       iters[m].push_back(out.summary.iterations);
       conv[m].push_back(out.summary.iterations_to_converge);
       time[m].push_back(out.summary.time_s);
-      if (options.progress) options.progress(c, out.summary.method, out.summary);
-      cr.methods.push_back(std::move(out));
     }
-    result.cases.push_back(std::move(cr));
   }
   result.before.method = "BC";
   result.before.rmse_m = stats(bc_rmse);
   result.before.mean_m = stats(bc_mean);
   result.before.max_m = stats(bc_max);
-  for (std::size_t m = 0; m < options.methods.size(); ++m) {
+  for (std::size_t m = 0; m < n_methods; ++m) {
     MethodStats s;
     s.method = methodName(options.methods[m]);
     s.rmse_m = stats(rmse[m]);

@@ -23,8 +23,13 @@ struct ProtocolOptions {
   ProblemOptions problem;
   /// Identifiers to run, in table order (default: methodNames() = LM, M1..M5).
   std::vector<IdentifierOptions> methods = defaultMethods();
-  /// Progress: (case index, method name, its Summary) after each solve; may be empty.
+  /// Progress: (case index, method name, its Summary) after each solve; may be empty. With
+  /// threads > 1 it is called from the worker threads, one call at a time, in completion order.
   std::function<void(int, const std::string&, const Summary&)> progress;
+  /// The (case, method) solves run as independent tasks on this many threads (≥ 1;
+  /// common/parallel_for.hpp). The cases are drawn first, in order, and each solve has its own
+  /// seed, so every result but the times is the same for any thread count.
+  int threads = 1;
   bool IsValid(std::string* error) const;
   static std::vector<IdentifierOptions> defaultMethods();
 };

@@ -45,6 +45,7 @@ struct Settings {
   std::string out;
   bool json = false;
   bool force = false;
+  int threads = 0;  // --threads; 0: every core
 };
 
 json statsJson(const cal::MethodStats& s) {
@@ -73,6 +74,7 @@ void run(const Settings& st) {
   po.cases = st.cases;
   po.samples_per_case = st.samples_per_case;
   po.seed = st.seed;
+  po.threads = threadCount(st.threads);
   po.progress = [&](int c, const std::string& method, const cal::Summary& s) {
     std::fprintf(stderr, "[calibration] case %d/%d %-9s test RMSE %.4f mm, %d it, %.3f s\n", c + 1,
                  st.cases, method.c_str(), s.final_test_rmse_m * kMmPerM, s.iterations, s.time_s);
@@ -235,6 +237,7 @@ void addExperimentCalibrationCommand(CLI::App& experiment) {
                "Output directory for calibration.json/.h5 and PNGs (new or empty, or --force)");
   addForceFlag(cmd, settings->force);
   addJsonFlag(cmd, settings->json);
+  addThreadsOption(cmd, settings->threads, "Worker threads for the (case, method) solves");
 }
 
 }  // namespace smoothsim::cli

@@ -22,7 +22,6 @@
 #include "experiments/io/summary.hpp"
 #include "experiments/lib/pipeline.hpp"
 #include "common/io/atomic_file.hpp"
-#include "common/parallel_for.hpp"
 
 namespace smoothsim::cli {
 using namespace smoothsim::experiments;  // the library this command drives
@@ -78,8 +77,7 @@ void runCommand(const RunArgs& a) {
       configs.push_back(loadExperimentConfig(f, a.max_grid_pixels));  // fail early
     }
     output = std::make_unique<OutputDirectory>(a.out_dir, a.force);  // locked for the run
-    results = runExperiments(configs, run, chosen, a.threads > 0 ? a.threads : hardwareThreads(),
-                             progress);
+    results = runExperiments(configs, run, chosen, threadCount(a.threads), progress);
     summary = summaryJson(results, a.quick);
   }
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

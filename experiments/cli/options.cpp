@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include "common/parallel_for.hpp"
 #include "experiments/cli/cli_util.hpp"
 #include "removal/initial_surface.hpp"
 
@@ -35,6 +36,16 @@ void addMaxGridPixelsOption(CLI::App* cmd, std::uint64_t& max_grid_pixels) {
                               removal::kDefaultMaxGridPixels))
       ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 40));
 }
+
+void addThreadsOption(CLI::App* cmd, int& threads, const std::string& help) {
+  cmd->add_option("--threads", threads,
+                  fmt::format("{}, 1..1024 (default: every core, {} here); the results do not "
+                              "depend on it",
+                              help, hardwareThreads()))
+      ->check(CLI::Range(1, 1024));
+}
+
+int threadCount(int threads) { return threads > 0 ? threads : hardwareThreads(); }
 
 void addSeedOption(CLI::App* cmd, std::uint64_t& seed, const std::string& help) {
   cmd->add_option("--seed", seed, help)->capture_default_str()->check(nonNegativeInteger());

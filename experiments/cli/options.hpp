@@ -60,6 +60,11 @@ void addQuietFlag(CLI::App* cmd, bool& quiet);
 /// `--max-grid-pixels`: the simulated surface's grid limit, 1..2^40 (removal::
 /// InitialSurfaceSpec::max_grid_pixels, checked with the config before anything is allocated).
 void addMaxGridPixelsOption(CLI::App* cmd, std::uint64_t& max_grid_pixels);
+/// `--threads N`, 1..1024 (`help` says what runs on them; the default, every core, is added);
+/// not given: `threads` stays 0, which threadCount() turns into every core.
+void addThreadsOption(CLI::App* cmd, int& threads, const std::string& help);
+/// `threads` if given (> 0), else the machine's hardware threads (common/parallel_for.hpp).
+int threadCount(int threads);
 /// `--seed` (an integer >= 0; `help` says what it seeds), with or without a default.
 void addSeedOption(CLI::App* cmd, std::uint64_t& seed, const std::string& help);
 void addSeedOption(CLI::App* cmd, std::optional<std::uint64_t>& seed, const std::string& help);

@@ -7,7 +7,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
-#include "common/parallel_for.hpp"
+#include "experiments/cli/options.hpp"
 #include "experiments/io/realisation_store.hpp"
 #include "experiments/io/summary.hpp"
 #include "experiments/lib/realisations.hpp"
@@ -33,13 +33,10 @@ void addRealisationOptions(CLI::App* cmd, int& realisations, int& threads) {
             return std::string();
           },
           "INT in 1.." + std::to_string(kMaxRealisations)));
-  cmd->add_option("--threads", threads,
-                  "Worker threads (per MPI rank with --realisations), 1..1024 (default: every core, " +
-                      std::to_string(hardwareThreads()) +
-                      " here; 1 per rank under mpirun). A plain run runs its groups, height "
-                      "references and budget variants on them, --realisations its realisations; "
-                      "the results do not depend on it")
-      ->check(CLI::Range(1, 1024));
+  addThreadsOption(cmd, threads,
+                   "Worker threads: a plain run runs its groups, height references and budget "
+                   "variants on them, --realisations its realisations (per MPI rank; under "
+                   "mpirun the default is 1 per rank)");
 }
 
 std::optional<std::vector<ExperimentResult>> runWithRealisations(
@@ -68,7 +65,7 @@ std::optional<std::vector<ExperimentResult>> runWithRealisations(
     }
   };
   SweepRunOptions options;
-  options.threads = a.threads > 0 ? a.threads : (mpi.size() > 1 ? 1 : hardwareThreads());
+  options.threads = mpi.size() > 1 && a.threads == 0 ? 1 : threadCount(a.threads);
   if (mpi.rank() != 0) {
     if (!mpi.broadcast(false)) return std::nullopt;  // rank 0 stopped first (it says why)
     try {

@@ -1,5 +1,5 @@
 smoothsim_test(NAME calibration_test
-  SOURCES scenario_test.cpp problem_test.cpp identifier_test.cpp registration_test.cpp
+  SOURCES scenario_test.cpp protocol_test.cpp problem_test.cpp identifier_test.cpp registration_test.cpp
   DEPS smoothsim::calibration smoothsim::kinematics)
 add_subdirectory(io)
 
