@@ -1,7 +1,6 @@
 #include "experiments/lib/sweep.hpp"
 
 #include <algorithm>
-#include <cassert>
 #include <filesystem>
 #include <map>
 #include <set>
@@ -172,17 +171,28 @@ json valueAt(const toml::table& root, const std::string& key) {
 }
 
 /// Where one override's value sits in the sweep file, found again in a fresh parse.
+/// The overrides were read from this very text, so each is found; a miss is a bug (logic_error).
 toml::node& overrideNode(toml::table& sweep, const SweepOverride& o) {
+  const auto missing = [&]() -> toml::node& {
+    throw std::logic_error("sweep: override " + o.key + " not found again in the sweep file");
+  };
   std::vector<std::pair<std::string, toml::node*>> leaves;
+  toml::table* from = nullptr;
   if (o.grid) {
-    flatten(*sweep.get_as<toml::table>("grid"), "", &leaves);
-  } else {
-    flatten(*sweep.get_as<toml::array>("case")->get(o.entry)->as_table(), "", &leaves);
+    from = sweep.get_as<toml::table>("grid");
+  } else if (toml::array* cases = sweep.get_as<toml::array>("case")) {
+    toml::node* entry = cases->get(o.entry);
+    from = entry ? entry->as_table() : nullptr;
   }
+  if (!from) return missing();
+  flatten(*from, "", &leaves);
   const auto it = std::find_if(leaves.begin(), leaves.end(),
                                [&](const auto& l) { return l.first == o.key; });
-  assert(it != leaves.end());
-  return o.grid ? *it->second->as_array()->get(o.element) : *it->second;
+  if (it == leaves.end() || !it->second) return missing();
+  if (!o.grid) return *it->second;
+  toml::array* values = it->second->as_array();
+  toml::node* element = values ? values->get(o.element) : nullptr;
+  return element ? *element : missing();
 }
 
 /// The registry's key of an override ("group.<name>.<key>" and "group.<key>" are group keys), or
