@@ -18,6 +18,7 @@ endif()
 option(SMOOTHSIM_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(SMOOTHSIM_BUILD_BENCH "Build the benchmarks in bench/" ON)
 option(SMOOTHSIM_PCH "Precompiled third-party headers per target (cmake/SmoothsimModule.cmake)" ON)
+option(SMOOTHSIM_UNITY "Unity builds of the module libraries (cmake/SmoothsimModule.cmake)" ON)
 # Reliability builds (./run.sh sanitize, ./run.sh fuzz; README "Sanitizers and fuzzing").
 option(SMOOTHSIM_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(SMOOTHSIM_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; implies the sanitizers)" OFF)

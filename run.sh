@@ -13,13 +13,20 @@ cd "$(dirname "${BASH_SOURCE[0]}")"
 BUILD_DIR=${BUILD_DIR:-build}
 JOBS=${JOBS:-$(nproc)}
 
-# Every Debian package the build, the tests and the experiments need.
-PACKAGES=(
-  build-essential cmake pkg-config git
+# The Debian packages of `./run.sh experiments`: the compiler, the build tools and what the
+# smoothsim binary links (nothing of the tests, benchmarks or fuzzing: a fresh start installs
+# ~400 MB instead of ~590 MB, BENCHMARKS.md "Time to an answer").
+EXPERIMENT_PACKAGES=(
+  build-essential cmake ninja-build pkg-config git
   libeigen3-dev libfftw3-dev libhdf5-dev libopencv-dev
-  catch2 libcli11-dev libfmt-dev libtomlplusplus-dev nlohmann-json3-dev
-  libplplot-dev plplot-driver-cairo libbenchmark-dev
+  libcli11-dev libfmt-dev libtomlplusplus-dev nlohmann-json3-dev
+  libplplot-dev plplot-driver-cairo
   openmpi-bin libopenmpi-dev  # smoothsim sweep across processes/machines (mpirun)
+)
+# And the rest: every package the tests, the benchmarks, the sanitizer build and fuzzing need.
+PACKAGES=(
+  "${EXPERIMENT_PACKAGES[@]}"
+  catch2 libbenchmark-dev
   libceres-dev                # bench: our LM/CILM against Ceres Solver on the same problem
   python3                     # bench/summarize.py (standard library only): the benchmark table
   clang libclang-rt-14-dev    # libFuzzer targets and the sanitizer build
@@ -28,9 +35,11 @@ PACKAGES=(
 
 log() { printf '[run.sh] %s\n' "$*" >&2; }
 
+# install_missing_packages [package...] (default: PACKAGES): apt-get those not installed yet.
 install_missing_packages() {
-  local missing=()
-  for pkg in "${PACKAGES[@]}"; do
+  local missing=() wanted=("$@")
+  [ ${#wanted[@]} -eq 0 ] && wanted=("${PACKAGES[@]}")
+  for pkg in "${wanted[@]}"; do
     if ! dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q 'install ok installed'; then
       missing+=("$pkg")
     fi
@@ -44,14 +53,19 @@ install_missing_packages() {
     "${missing[@]}" >/dev/null
 }
 
-# build [extra cmake arguments]: configure (Release unless the arguments say otherwise) and build
-# BUILD_TARGET (default: everything).
+# build [extra cmake arguments]: install PACKAGES (or BUILD_PACKAGES, the name of another list),
+# configure (Release unless the arguments say otherwise) and build BUILD_TARGET (default:
+# everything). A new build directory uses Ninja (it keeps both cores busy across targets); an
+# existing one keeps the generator it was made with.
 build() {
-  install_missing_packages
-  local werror=OFF
+  local -n packages=${BUILD_PACKAGES:-PACKAGES}
+  install_missing_packages "${packages[@]}"
+  local werror=OFF generator=()
   [ "${CI:-}" = "true" ] && werror=ON
+  [ -f "$BUILD_DIR/CMakeCache.txt" ] || generator=(-G Ninja)
   log "configuring ($BUILD_DIR, -Werror=$werror${*:+, $*})"
-  cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release -DSMOOTHSIM_WERROR="$werror" "$@" >/dev/null
+  cmake "${generator[@]}" -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release -DSMOOTHSIM_WERROR="$werror" \
+    "$@" >/dev/null
   log "building ${BUILD_TARGET:-all targets} with $JOBS jobs"
   local start=$SECONDS
   cmake --build "$BUILD_DIR" -j "$JOBS" ${BUILD_TARGET:+--target "$BUILD_TARGET"}
@@ -87,10 +101,12 @@ run_fuzz() {
   install_missing_packages
   local dir=build-fuzz seconds=${FUZZ_SECONDS:-20} start=$SECONDS failed=()
   log "configuring ($dir, clang++, libFuzzer + ASan + UBSan)"
-  # No precompiled headers here: this build also checks that every source includes what it uses.
+  # Neither precompiled headers nor unity builds here: this build also checks that every source
+  # includes what it uses.
   CI= CXX=clang++ cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1" -DSMOOTHSIM_FUZZ=ON -DSMOOTHSIM_WERROR=OFF \
-    -DSMOOTHSIM_BUILD_TESTS=OFF -DSMOOTHSIM_BUILD_BENCH=OFF -DSMOOTHSIM_PCH=OFF >/dev/null
+    -DSMOOTHSIM_BUILD_TESTS=OFF -DSMOOTHSIM_BUILD_BENCH=OFF -DSMOOTHSIM_PCH=OFF \
+    -DSMOOTHSIM_UNITY=OFF >/dev/null
   CI= cmake --build "$dir" -j "$JOBS" --target fuzz_all
   log "fuzz targets built in $((SECONDS - start)) s"
   mkdir -p "$dir/artifacts"
@@ -149,12 +165,14 @@ run_experiments() {
 
 case "${1:-}" in
   test)
-    build
+    build -DSMOOTHSIM_BUILD_TESTS=ON -DSMOOTHSIM_BUILD_BENCH=ON
     log "running the ctest suite"
     ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$JOBS"
     ;;
   experiments)
-    BUILD_TARGET=smoothsim build
+    # Only the binary: neither the tests nor the benchmarks are configured (nor their packages).
+    BUILD_PACKAGES=EXPERIMENT_PACKAGES BUILD_TARGET=smoothsim build \
+      -DSMOOTHSIM_BUILD_TESTS=OFF -DSMOOTHSIM_BUILD_BENCH=OFF
     run_experiments
     ;;
   sanitize)

@@ -2,26 +2,53 @@
 # are parsed once per target into a precompiled header instead of once per source file
 # (BENCHMARKS.md, "Time to an answer": CLI11 alone costs ~4 s of parsing per source file). Only
 # headers the target's include path reaches; the sources still include what they use (the
-# build with SMOOTHSIM_PCH=OFF, ./run.sh fuzz, checks that they do).
+# build with SMOOTHSIM_PCH=OFF and SMOOTHSIM_UNITY=OFF, ./run.sh fuzz, checks that they do).
 function(smoothsim_precompile target)
   if(SMOOTHSIM_PCH AND ARGN)
     target_precompile_headers(${target} PRIVATE ${ARGN})
   endif()
 endfunction()
 
-# smoothsim_module(NAME name SOURCES ... [PUBLIC_DEPS ...] [PRIVATE_DEPS ...] [PCH <header>...])
+# smoothsim_fast_build(<target> [COLD]): with SMOOTHSIM_UNITY, the target's sources are
+# compiled as unity batches of 8 (each template instantiated and optimised once per batch, not
+# once per file); COLD (code off the hot path: the CLI, the io layers, the experiments'
+# orchestration) compiles a Release build at -O1 instead of -O3. Both leave every result bit
+# for bit the same (no -ffast-math, no FMA contraction: GCC keeps IEEE order at every level);
+# BENCHMARKS.md "Time to an answer" has the build and run times.
+function(smoothsim_fast_build target)
+  cmake_parse_arguments(ARG "COLD" "" "" ${ARGN})
+  if(SMOOTHSIM_UNITY)
+    set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+  endif()
+  if(ARG_COLD)
+    target_compile_options(${target} PRIVATE $<$<CONFIG:Release>:-O1>)
+  endif()
+endfunction()
+
+# smoothsim_module(NAME name SOURCES ... [PUBLIC_DEPS ...] [PRIVATE_DEPS ...] [PCH <header>...]
+#                  [COLD])
 # One static library per module, exported as smoothsim::<name>. Includes are rooted at the
 # repository top (#include "metrology/psd.hpp"). Every module is recorded (with the directory of
 # its sources) for the include-against-link-line check, smoothsim_write_module_manifest().
-# PCH: the heavy third-party headers its sources include (smoothsim_precompile).
+# PCH: the heavy third-party headers its sources include (smoothsim_precompile; used when
+# SMOOTHSIM_UNITY is off). COLD: see smoothsim_fast_build.
 function(smoothsim_module)
-  cmake_parse_arguments(ARG "" "NAME" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS;PCH" ${ARGN})
+  cmake_parse_arguments(ARG "COLD" "NAME" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS;PCH" ${ARGN})
   set(target smoothsim_${ARG_NAME})
   add_library(${target} STATIC ${ARG_SOURCES})
   add_library(smoothsim::${ARG_NAME} ALIAS ${target})
   target_include_directories(${target} PUBLIC ${PROJECT_SOURCE_DIR})
   target_link_libraries(${target} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE smoothsim_warnings ${ARG_PRIVATE_DEPS})
-  smoothsim_precompile(${target} ${ARG_PCH})
+  if(NOT SMOOTHSIM_UNITY)
+    # A unity batch parses each header once already: with only 1–3 batches per module, building
+    # the precompiled header cost more than it saved (BENCHMARKS.md "Time to an answer").
+    smoothsim_precompile(${target} ${ARG_PCH})
+  endif()
+  if(ARG_COLD)
+    smoothsim_fast_build(${target} COLD)
+  else()
+    smoothsim_fast_build(${target})
+  endif()
   file(RELATIVE_PATH dir ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
   set_target_properties(${target} PROPERTIES SMOOTHSIM_MODULE_DIR ${dir})
   set_property(GLOBAL APPEND PROPERTY SMOOTHSIM_MODULE_TARGETS ${target})

@@ -26,7 +26,8 @@ smoothsim_module(NAME experiments
   # and [[group]] model files (lib/robot_setup.cpp)
   PRIVATE_DEPS smoothsim::metrology_io smoothsim::calibration_io smoothsim::git_revision fmt::fmt MPI::MPI_CXX
                Threads::Threads
-  PCH <Eigen/Dense> <Eigen/Geometry> <fmt/format.h> <nlohmann/json.hpp> <toml++/toml.h>)
+  PCH <Eigen/Dense> <Eigen/Geometry> <fmt/format.h> <nlohmann/json.hpp> <toml++/toml.h>
+  COLD)
 
 smoothsim_module(NAME experiments_io
   SOURCES io/h5_writer.cpp io/summary.cpp io/report.cpp io/report_figure.cpp io/sweep_store.cpp
@@ -38,7 +39,8 @@ smoothsim_module(NAME experiments_io
   PUBLIC_DEPS smoothsim::experiments
   PRIVATE_DEPS smoothsim::metrology_io smoothsim::common_io smoothsim::git_revision PkgConfig::HDF5
                ${OpenCV_LIBS} fmt::fmt
-  PCH <Eigen/Dense> <Eigen/Geometry> <fmt/format.h> <nlohmann/json.hpp> <toml++/toml.h>)
+  PCH <Eigen/Dense> <Eigen/Geometry> <fmt/format.h> <nlohmann/json.hpp> <toml++/toml.h>
+  COLD)
 
 smoothsim_module(NAME cli
   SOURCES cli/cli_util.cpp cli/options.cpp
@@ -49,8 +51,13 @@ smoothsim_module(NAME cli
   PUBLIC_DEPS CLI11::CLI11 smoothsim::experiments_io
   PRIVATE_DEPS smoothsim::calibration_io smoothsim::metrology_io smoothsim::common_io
                smoothsim::git_revision PkgConfig::HDF5 ${OpenCV_LIBS} fmt::fmt
-  PCH <CLI/CLI.hpp> <Eigen/Dense> <Eigen/Geometry> <fmt/format.h> <nlohmann/json.hpp> <toml++/toml.h>)
+  PCH <CLI/CLI.hpp> <Eigen/Dense> <Eigen/Geometry> <fmt/format.h> <nlohmann/json.hpp> <toml++/toml.h>
+  COLD)
 
 add_executable(smoothsim cli/main.cpp cli/allocation.cpp)
 target_link_libraries(smoothsim PRIVATE smoothsim::cli smoothsim::common_io smoothsim::git_revision
                       fmt::fmt smoothsim_warnings)
+smoothsim_fast_build(smoothsim COLD)
+# allocation.cpp replaces operator new/delete: in one unity file with main.cpp, GCC would see the
+# replacement inline and flag every new/delete pair as mismatched.
+set_source_files_properties(cli/allocation.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

@@ -9,8 +9,6 @@
 namespace smoothsim::metrology {
 namespace {
 
-constexpr double kEdgeTolerance = 1e-9;
-
 bool sameSpacing(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(a, b); }
 
 std::string formatLength(double m) {
@@ -38,9 +36,9 @@ const BandpassOptions& checked(const BandpassOptions& options, Eigen::Index ny, 
   // two pixels (Nyquist) and none above the field. Otherwise the filter would keep part of the
   // band, or nothing, and PV = rms = 0 would look like a perfect surface (issue 18).
   const ResolvableBand resolvable = resolvableBand(ny, nx, dx_m, dy_m);
-  const bool low_ok = options.low_wavelength_m >= resolvable.shortest_m * (1.0 - kEdgeTolerance);
+  const bool low_ok = options.low_wavelength_m >= resolvable.shortest_m * (1.0 - kBandEdgeTolerance);
   const bool high_ok = std::isinf(options.high_wavelength_m) ||
-                       options.high_wavelength_m <= resolvable.longest_m * (1.0 + kEdgeTolerance);
+                       options.high_wavelength_m <= resolvable.longest_m * (1.0 + kBandEdgeTolerance);
   if (!low_ok || !high_ok) {
     std::ostringstream msg;
     msg << "band-pass " << formatBand(options.low_wavelength_m, options.high_wavelength_m)
@@ -106,8 +104,8 @@ std::vector<std::pair<Eigen::Index, Eigen::Index>> BandpassFilter::keptColumnRan
     Eigen::Index pny, Eigen::Index pnx, double dx_m, double dy_m, const BandpassOptions& o) {
   const double f_lo = std::isinf(o.high_wavelength_m) ? 0.0 : 1.0 / o.high_wavelength_m;
   const double f_hi = 1.0 / o.low_wavelength_m;
-  const double f2_lo = f_lo * f_lo * (1.0 - kEdgeTolerance);
-  const double f2_hi = f_hi * f_hi * (1.0 + kEdgeTolerance);
+  const double f2_lo = f_lo * f_lo * (1.0 - kBandEdgeTolerance);
+  const double f2_hi = f_hi * f_hi * (1.0 + kBandEdgeTolerance);
   const Eigen::Index half = pnx / 2 + 1;
   std::vector<std::pair<Eigen::Index, Eigen::Index>> kept(static_cast<std::size_t>(pny), {0, 0});
   for (Eigen::Index ky = 0; ky < pny; ++ky) {
@@ -143,9 +141,6 @@ Eigen::Index leadingColumns(const std::vector<std::pair<Eigen::Index, Eigen::Ind
   return n;
 }
 
-// Rows per block of the row transforms: 8 rows of 2048 and their spectra fit in L2.
-constexpr Eigen::Index kRowBlock = 8;
-
 }  // namespace
 
 BandpassFilter::BandpassFilter(Eigen::Index ny, Eigen::Index nx, double dx_m, double dy_m,
@@ -160,7 +155,7 @@ BandpassFilter::BandpassFilter(Eigen::Index ny, Eigen::Index nx, double dx_m, do
       kept_columns_(keptColumnRanges(pny_, pnx_, dx_m, dy_m, options)),
       kept_bins_(countBins(kept_columns_)),
       kept_cols_(leadingColumns(kept_columns_)),
-      rows_fft_(std::min(pny_, kRowBlock), pnx_, measure_plan),
+      rows_fft_(std::min(pny_, kFftRowBlock), pnx_, measure_plan),
       columns_fft_(pny_, kept_cols_, measure_plan) {
   block_rows_.reserve(static_cast<std::size_t>(rows_fft_.rows()));
 }
@@ -168,7 +163,7 @@ BandpassFilter::BandpassFilter(Eigen::Index ny, Eigen::Index nx, double dx_m, do
 // The 2-D r2c is the row r2c followed by the column c2c of the half-spectrum, and the c2r the
 // column c2c followed by the row c2r; the columns kx ≥ kept_cols_ are zero after the mask, so
 // only the leading kept_cols_ go through the column passes (in columns_fft_'s buffer, pny ×
-// kept_cols_), and the row passes run kRowBlock rows at a time in cache.
+// kept_cols_), and the row passes run kFftRowBlock rows at a time in cache.
 void BandpassFilter::apply(const Surface& in, Surface& out) {
   if (in.ny() != ny_ || in.nx() != nx_ || !sameSpacing(in.dx_m, dx_m_) ||
       !sameSpacing(in.dy_m, dy_m_)) {

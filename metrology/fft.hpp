@@ -124,4 +124,11 @@ class ColumnFft {
 /// of an r2c transform are bins 0..n/2 and use k/(n·d) directly.
 double fftFrequency(Eigen::Index k, Eigen::Index n, double d);
 
+/// Relative slack at a band edge: a bin or a band limit within 1e-9 of the edge counts as on it
+/// (so that a band given in round numbers keeps the bins it names; band-pass and PSD alike).
+inline constexpr double kBandEdgeTolerance = 1e-9;
+
+/// Rows per block of batched row transforms (RowFft): 8 rows of 2048 and their spectra fit in L2.
+inline constexpr Eigen::Index kFftRowBlock = 8;
+
 }  // namespace smoothsim::metrology

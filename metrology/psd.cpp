@@ -12,10 +12,6 @@
 namespace smoothsim::metrology {
 namespace {
 
-constexpr double kEdgeTolerance = 1e-9;
-// Rows per block of the row transforms: 8 × 2048 doubles and their spectra fit in L2.
-constexpr Eigen::Index kRowBlock = 8;
-
 Eigen::VectorXd windowValues(Window window, Eigen::Index n) {
   Eigen::VectorXd w(n);
   const double nd = static_cast<double>(n);
@@ -137,7 +133,7 @@ Psd1dEngine::Psd1dEngine(Eigen::Index ny, Eigen::Index nx, const PsdOptions& opt
                                 std::to_string(ny) + " x " + std::to_string(nx));
   }
   window_ = windowValues(options.window, n);
-  if (rows) rows_fft_.emplace(std::min(ny, kRowBlock), nx);
+  if (rows) rows_fft_.emplace(std::min(ny, kFftRowBlock), nx);
   if (cols) columns_fft_.emplace(nx, ny);
   power_.resize(n / 2 + 1);
   line_weight_.resize(std::max(nx, ny));
@@ -145,7 +141,7 @@ Psd1dEngine::Psd1dEngine(Eigen::Index ny, Eigen::Index nx, const PsdOptions& opt
 
 // Adds Σ_lines |Z_k|² into power_ and Σ_lines Σ_valid w² into weight for the rows of the
 // mean-removed surface, invalid samples 0. The lines with a valid sample are packed into the
-// block buffer and transformed kRowBlock at a time while they are in cache; a line without one is
+// block buffer and transformed kFftRowBlock at a time while they are in cache; a line without one is
 // all zeros and would add exactly +0 to every bin. The sums run over the lines in order, as a
 // transform of the whole grid at once would.
 void Psd1dEngine::accumulateRows(const Surface& surface, const Mask* mask, double offset,
@@ -356,7 +352,7 @@ double bandLimitedRms(const Psd1d& psd, double f_lo_cpm, double f_hi_cpm) {
   double ms = 0.0;
   for (Eigen::Index k = 0; k < psd.frequency_cpm.size(); ++k) {
     const double f = psd.frequency_cpm(k);
-    if (f >= f_lo_cpm * (1.0 - kEdgeTolerance) && f <= f_hi_cpm * (1.0 + kEdgeTolerance)) {
+    if (f >= f_lo_cpm * (1.0 - kBandEdgeTolerance) && f <= f_hi_cpm * (1.0 + kBandEdgeTolerance)) {
       ms += psd.psd_m2m(k);
     }
   }
@@ -368,8 +364,8 @@ double bandLimitedRms(const Psd2d& psd, double f_lo_cpm, double f_hi_cpm) {
     throw std::invalid_argument("bandLimitedRms: need 0 <= f_lo <= f_hi [cycles/m], got " +
                                 std::to_string(f_lo_cpm) + ", " + std::to_string(f_hi_cpm));
   }
-  const double lo2 = f_lo_cpm * f_lo_cpm * (1.0 - kEdgeTolerance);
-  const double hi2 = f_hi_cpm * f_hi_cpm * (1.0 + kEdgeTolerance);
+  const double lo2 = f_lo_cpm * f_lo_cpm * (1.0 - kBandEdgeTolerance);
+  const double hi2 = f_hi_cpm * f_hi_cpm * (1.0 + kBandEdgeTolerance);
   double ms = 0.0;
   for (Eigen::Index iy = 0; iy < psd.psd_m2m2.rows(); ++iy) {
     for (Eigen::Index ix = 0; ix < psd.psd_m2m2.cols(); ++ix) {

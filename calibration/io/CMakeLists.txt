@@ -4,4 +4,5 @@ smoothsim_module(NAME calibration_io
   SOURCES dataset_csv.cpp model_file.cpp sha256.cpp
   PUBLIC_DEPS smoothsim::calibration nlohmann_json::nlohmann_json
   PRIVATE_DEPS smoothsim::common_io fmt::fmt
-  PCH <Eigen/Dense> <Eigen/Geometry> <fmt/format.h> <nlohmann/json.hpp>)
+  PCH <Eigen/Dense> <Eigen/Geometry> <fmt/format.h> <nlohmann/json.hpp>
+  COLD)

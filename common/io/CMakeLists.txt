@@ -4,4 +4,5 @@
 pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET GLOBAL hdf5)  # GLOBAL: io targets and tests use it
 smoothsim_module(NAME common_io
   SOURCES atomic_file.cpp h5.cpp output_dir.cpp
-  PUBLIC_DEPS PkgConfig::HDF5)
+  PUBLIC_DEPS PkgConfig::HDF5
+  COLD)

@@ -14,17 +14,13 @@
 #include <vector>
 
 #include "common/parallel_for.hpp"
+#include "common/stopwatch.hpp"
 #include "experiments/lib/budget.hpp"
 #include "experiments/lib/pipeline.hpp"
 #include "toolpath/error_budget.hpp"
 
 namespace smoothsim::experiments {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double secondsSince(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
 
 /// `progress`, callable from several threads at once (one report at a time); none stays none.
 ProgressFn serialised(const ProgressFn& progress) {

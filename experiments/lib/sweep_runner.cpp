@@ -15,6 +15,7 @@
 #include <mpi.h>
 #include <fmt/format.h>
 
+#include "common/stopwatch.hpp"
 #include "experiments/lib/utc_now.hpp"
 #include "smoothsim/git_revision.hpp"
 
@@ -22,12 +23,6 @@ namespace smoothsim::experiments {
 namespace {
 
 using nlohmann::json;
-using Clock = std::chrono::steady_clock;
-
-double secondsSince(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
 // Message tags of the master/worker protocol. Every message is text (JSON) or one int64.
 constexpr int kTagRequest = 1;   // worker -> 0: a thread is free, send a case (empty)
 constexpr int kTagCase = 2;      // 0 -> worker: int64 case index, -1 = none left

@@ -9,4 +9,5 @@ smoothsim_module(NAME metrology_io
           png_file.cpp map_png.cpp figure_style.cpp figure_csv.cpp plot.cpp heat_map.cpp psd_csv.cpp
   PUBLIC_DEPS smoothsim::metrology smoothsim::common_io
   PRIVATE_DEPS ${OpenCV_LIBS} PkgConfig::PLPLOT fmt::fmt
-  PCH <Eigen/Core> <fmt/format.h> <opencv2/core.hpp>)
+  PCH <Eigen/Core> <fmt/format.h> <opencv2/core.hpp>
+  COLD)

@@ -52,7 +52,7 @@ bool isMissingToken(std::string_view cell) {
 
 /// A cell quoted in an error: at most 32 characters (a binary file has no line breaks).
 std::string quoted(std::string_view cell) {
-  return cell.size() <= 32 ? std::string(cell) : std::string(cell.substr(0, 32)) + "...";
+  return cell.size() <= 32 ? std::string(cell) : fmt::format("{}...", cell.substr(0, 32));
 }
 
 /// The unit suffix of a header cell ("x_mm" → mm); nullopt without one.
