@@ -55,6 +55,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 find_package(fmt REQUIRED)
 find_package(OpenMP)
+include(cmake/OpenCV.cmake)  # OpenCV_LIBS: core, imgproc, imgcodecs
 
 include(cmake/SmoothsimModule.cmake)
 include(cmake/GitRevision.cmake)

@@ -14,11 +14,12 @@ BUILD_DIR=${BUILD_DIR:-build}
 JOBS=${JOBS:-$(nproc)}
 
 # The Debian packages of `./run.sh experiments`: the compiler, the build tools and what the
-# smoothsim binary links (nothing of the tests, benchmarks or fuzzing: a fresh start installs
-# ~400 MB instead of ~590 MB, BENCHMARKS.md "Time to an answer").
+# smoothsim binary links (nothing of the tests, benchmarks or fuzzing: a fresh start downloads
+# ~290 MB instead of ~590 MB, BENCHMARKS.md "Time to an answer").
 EXPERIMENT_PACKAGES=(
   build-essential cmake ninja-build pkg-config git
-  libeigen3-dev libfftw3-dev libhdf5-dev libopencv-dev
+  libeigen3-dev libfftw3-dev libhdf5-dev
+  libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev  # not libopencv-dev: cmake/OpenCV.cmake
   libcli11-dev libfmt-dev libtomlplusplus-dev nlohmann-json3-dev
   libplplot-dev plplot-driver-cairo
   openmpi-bin libopenmpi-dev  # smoothsim sweep across processes/machines (mpirun)
@@ -26,6 +27,7 @@ EXPERIMENT_PACKAGES=(
 # And the rest: every package the tests, the benchmarks, the sanitizer build and fuzzing need.
 PACKAGES=(
   "${EXPERIMENT_PACKAGES[@]}"
+  libopencv-dev  # OpenCV's CMake package (and every other OpenCV module)
   catch2 libbenchmark-dev
   libceres-dev                # bench: our LM/CILM against Ceres Solver on the same problem
   python3                     # bench/summarize.py (standard library only): the benchmark table

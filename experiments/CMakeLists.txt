@@ -7,7 +7,6 @@
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(tomlplusplus REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 # `sweep`: cases on threads and MPI ranks (OpenMPI; a plain run does not initialize MPI). The C
 # API, found through the CXX component (the project enables no C language).
 set(MPI_CXX_SKIP_MPICXX ON)

@@ -35,6 +35,19 @@ add_test(NAME architecture:links_detect_missing_dependency
 set_tests_properties(architecture:links_detect_missing_dependency PROPERTIES
                      PASS_REGULAR_EXPRESSION "removal/simulate.hpp: #include \"toolpath/path.hpp\" \\(removal does not link the module toolpath\\)")
 
+# cmake/OpenCV.cmake without OpenCV's CMake package (the packages of ./run.sh experiments): a
+# separate project, configured, built and run.
+add_test(NAME build:opencv_from_component_packages
+         COMMAND ${CMAKE_CTEST_COMMAND} --build-and-test
+                 ${CMAKE_CURRENT_SOURCE_DIR}/build/opencv_components
+                 ${CMAKE_CURRENT_BINARY_DIR}/build/opencv_components
+                 --build-generator ${CMAKE_GENERATOR}
+                 --build-options -DSMOOTHSIM_ROOT=${PROJECT_SOURCE_DIR}
+                                 -DCMAKE_DISABLE_FIND_PACKAGE_OpenCV=ON
+                 --test-command png_round_trip)
+set_tests_properties(build:opencv_from_component_packages PROPERTIES
+                     PASS_REGULAR_EXPRESSION "-byte PNG, identical")
+
 # One test directory per module, in the module order (tests/metrology/io and
 # tests/calibration/io are added by their module's test directory).
 foreach(module IN ITEMS common kinematics metrology calibration toolpath removal experiments)

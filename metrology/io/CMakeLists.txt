@@ -1,7 +1,6 @@
 # smoothsim::metrology_io — surface file formats (MetroPro .dat, Zygo .datx, Gwyddion .gsf,
 # CSV/xyz, our HDF5 schema), PNG false-colour maps (OpenCV) and PNG/SVG/CSV figures (PLplot).
 # OpenCV and PLplot are private to this target (DESIGN.md §2); HDF5 comes with common_io.
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
 
 smoothsim_module(NAME metrology_io

@@ -13,7 +13,6 @@ smoothsim_test(NAME experiments_io_test SOURCES io/sweep_store_test.cpp io/sweep
 smoothsim_test(NAME experiments_cli_test SOURCES cli/experiment_run_test.cpp DEPS smoothsim_cli)
 
 # The report page in headless Chromium (skipped, exit 77, where chromium is not installed).
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 add_executable(report_render_test cli/report_render_test.cpp)
 find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(report_render_test PRIVATE ${OpenCV_LIBS} PkgConfig::HDF5

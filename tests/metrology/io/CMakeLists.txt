@@ -1,7 +1,6 @@
 # metrology/io tests: formats (with the sample_metropro.dat fixture), round trips, malformed
 # files, PNG maps and plots, the figure style and files (PNG/SVG/CSV), and `smoothsim measure`
 # end to end. The synthetic .datx is written with the HDF5 C API, PNGs are read back with OpenCV.
-find_package(OpenCV REQUIRED COMPONENTS core imgcodecs imgproc)
 find_package(nlohmann_json 3 REQUIRED)
 set(METROLOGY_IO_TEST_SOURCES surface_io_test.cpp map_plot_test.cpp figure_test.cpp)
 if(TARGET smoothsim)
