@@ -47,6 +47,15 @@ add_test(NAME build:opencv_from_component_packages
                  --test-command png_round_trip)
 set_tests_properties(build:opencv_from_component_packages PROPERTIES
                      PASS_REGULAR_EXPRESSION "-byte PNG, identical")
+# Neither the CMake package nor the libraries (every prefix ignored): the configure error names
+# the missing component and the Debian package to install.
+add_test(NAME build:opencv_missing_names_the_package
+         COMMAND ${CMAKE_COMMAND} -S ${CMAKE_CURRENT_SOURCE_DIR}/build/opencv_components
+                 -B ${CMAKE_CURRENT_BINARY_DIR}/build/opencv_missing
+                 -DSMOOTHSIM_ROOT=${PROJECT_SOURCE_DIR} -DCMAKE_DISABLE_FIND_PACKAGE_OpenCV=ON
+                 "-DCMAKE_IGNORE_PREFIX_PATH=/usr$<SEMICOLON>/")
+set_tests_properties(build:opencv_missing_names_the_package PROPERTIES
+                     PASS_REGULAR_EXPRESSION "OpenCV core not found .*install the Debian[ \n]+package[ \n]+libopencv-core-dev")
 
 # One test directory per module, in the module order (tests/metrology/io and
 # tests/calibration/io are added by their module's test directory).
