@@ -25,6 +25,11 @@ else()
   message(STATUS "Ceres Solver not found (Debian libceres-dev): ceres_bench is not built")
 endif()
 
+# The FFTW wisdom generator (not a benchmark): bench/make_fftw_wisdom.cpp.
+add_executable(make_fftw_wisdom make_fftw_wisdom.cpp)
+target_link_libraries(make_fftw_wisdom PRIVATE smoothsim_warnings smoothsim::metrology
+                      smoothsim::common_io)
+
 # `cmake --build <dir> --target bench_all`: every benchmark at full length, then the table
 # (bench/run_all.sh; the smoothsim binary for the `experiment run all` figure).
 add_custom_target(bench_all

@@ -3,12 +3,14 @@
 #include <fftw3.h>
 
 #include <cassert>
+#include <cstdlib>
 #include <cstring>
 #include <mutex>
 #include <stdexcept>
 #include <string>
 
 #include "common/huge_pages.hpp"
+#include "metrology/fftw_wisdom.hpp"
 
 namespace smoothsim::metrology {
 namespace {
@@ -17,7 +19,80 @@ std::mutex& plannerMutex() {
   static std::mutex m;
   return m;
 }
+
+bool importLocked(std::string_view wisdom) {
+  if (wisdom.empty()) return false;
+  const std::string text(wisdom);  // FFTW reads a NUL-terminated string
+  return fftw_import_wisdom_from_string(text.c_str()) != 0;
+}
+
+// The planner, locked, with the shipped wisdom imported before the process' first plan (so that
+// every plan of a listed size is the same, whichever object or thread plans it first).
+std::unique_lock<std::mutex> lockPlanner() {
+  std::unique_lock<std::mutex> lock(plannerMutex());
+  static bool imported = false;
+  if (!imported) {
+    imported = true;
+    importLocked(shippedFftWisdom());
+  }
+  return lock;
+}
+
+unsigned plannerFlags(FftRigour rigour) {
+  switch (rigour) {
+    case FftRigour::kMeasure:
+      return FFTW_MEASURE;
+    case FftRigour::kPatient:
+      return FFTW_PATIENT;
+    case FftRigour::kFromWisdom:
+      return FFTW_WISDOM_ONLY | FFTW_PATIENT;
+    case FftRigour::kEstimate:
+      break;
+  }
+  return FFTW_ESTIMATE;
+}
+
+[[noreturn]] void throwPlanFailure(const char* what, Eigen::Index a, Eigen::Index b,
+                                   FftRigour rigour) {
+  throw std::runtime_error(std::string(what) + ": FFTW could not plan a " + std::to_string(a) +
+                           " x " + std::to_string(b) + " transform" +
+                           (rigour == FftRigour::kFromWisdom ? " (no FFTW_PATIENT wisdom holds it)"
+                                                             : ""));
+}
+
+FftRigour rigourOf(bool measure) { return measure ? FftRigour::kMeasure : FftRigour::kEstimate; }
 }  // namespace
+
+std::string_view shippedFftWisdom() {
+  static const std::string text = [] {
+    std::string t;
+    for (std::size_t i = 0; i < detail::kShippedFftWisdomLineCount; ++i) {
+      t += detail::kShippedFftWisdomLines[i];
+      t += '\n';
+    }
+    return t;
+  }();
+  return text;
+}
+
+bool importFftWisdom(std::string_view wisdom) {
+  std::lock_guard<std::mutex> lock(plannerMutex());
+  return importLocked(wisdom);
+}
+
+std::string exportFftWisdom() {
+  std::lock_guard<std::mutex> lock(plannerMutex());
+  char* text = fftw_export_wisdom_to_string();
+  if (!text) throw std::bad_alloc();
+  std::string out(text);
+  std::free(text);  // NOLINT(cppcoreguidelines-no-malloc): FFTW allocates it with malloc
+  return out;
+}
+
+void forgetFftWisdom() {
+  std::unique_lock<std::mutex> lock = lockPlanner();  // the shipped wisdom is not imported later
+  fftw_forget_wisdom();
+}
 
 struct Fft2d::Impl {
   Eigen::Index ny = 0;
@@ -36,7 +111,10 @@ struct Fft2d::Impl {
   }
 };
 
-Fft2d::Fft2d(Eigen::Index ny, Eigen::Index nx, bool measure) : impl_(std::make_unique<Impl>()) {
+Fft2d::Fft2d(Eigen::Index ny, Eigen::Index nx, bool measure) : Fft2d(ny, nx, rigourOf(measure)) {}
+
+Fft2d::Fft2d(Eigen::Index ny, Eigen::Index nx, FftRigour rigour)
+    : impl_(std::make_unique<Impl>()) {
   if (ny < 1 || nx < 1) {
     throw std::invalid_argument("Fft2d: size must be at least 1 x 1, got " + std::to_string(ny) +
                                 " x " + std::to_string(nx));
@@ -50,15 +128,15 @@ Fft2d::Fft2d(Eigen::Index ny, Eigen::Index nx, bool measure) : impl_(std::make_u
   impl_->spectrum =
       static_cast<fftw_complex*>(common::allocateWithHugePages(sizeof(fftw_complex) * n_complex));
   if (!impl_->real || !impl_->spectrum) throw std::bad_alloc();
-  const unsigned flags = measure ? FFTW_MEASURE : FFTW_ESTIMATE;
-  std::lock_guard<std::mutex> lock(plannerMutex());
+  const unsigned flags = plannerFlags(rigour);
+  const std::unique_lock<std::mutex> lock = lockPlanner();
   impl_->forward_plan = fftw_plan_dft_r2c_2d(static_cast<int>(ny), static_cast<int>(nx),
                                              impl_->real, impl_->spectrum, flags);
   // c2r destroys its input; we always copy into the private buffer first.
   impl_->inverse_plan = fftw_plan_dft_c2r_2d(static_cast<int>(ny), static_cast<int>(nx),
                                              impl_->spectrum, impl_->real, flags);
   if (!impl_->forward_plan || !impl_->inverse_plan) {
-    throw std::runtime_error("Fft2d: FFTW could not plan a transform of this size");
+    throwPlanFailure("Fft2d", ny, nx, rigour);
   }
 }
 
@@ -68,6 +146,14 @@ Fft2d& Fft2d::operator=(Fft2d&&) noexcept = default;
 
 Eigen::Index Fft2d::rows() const { return impl_->ny; }
 Eigen::Index Fft2d::cols() const { return impl_->nx; }
+
+std::string Fft2d::planDescription() const {
+  char* text = fftw_sprint_plan(impl_->forward_plan);
+  if (!text) throw std::bad_alloc();
+  std::string out(text);
+  std::free(text);  // NOLINT(cppcoreguidelines-no-malloc): FFTW allocates it with malloc
+  return out;
+}
 
 void Fft2d::forward(const Eigen::Ref<const RealGrid>& in, ComplexGrid& out) {
   if (in.rows() != impl_->ny || in.cols() != impl_->nx) {
@@ -156,6 +242,9 @@ struct RowFft::Impl {
 };
 
 RowFft::RowFft(Eigen::Index rows, Eigen::Index cols, bool measure)
+    : RowFft(rows, cols, rigourOf(measure)) {}
+
+RowFft::RowFft(Eigen::Index rows, Eigen::Index cols, FftRigour rigour)
     : impl_(std::make_unique<Impl>()) {
   if (rows < 1 || cols < 1) {
     throw std::invalid_argument("RowFft: size must be at least 1 x 1, got " +
@@ -168,8 +257,8 @@ RowFft::RowFft(Eigen::Index rows, Eigen::Index cols, bool measure)
   impl_->spectrum = fftw_alloc_complex(static_cast<std::size_t>(rows * half));
   if (!impl_->real || !impl_->spectrum) throw std::bad_alloc();
   const int n = static_cast<int>(cols);
-  std::lock_guard<std::mutex> lock(plannerMutex());
-  const unsigned flags = measure ? FFTW_MEASURE : FFTW_ESTIMATE;
+  const unsigned flags = plannerFlags(rigour);
+  const std::unique_lock<std::mutex> lock = lockPlanner();
   impl_->plan = fftw_plan_many_dft_r2c(1, &n, static_cast<int>(rows), impl_->real, nullptr, 1,
                                        static_cast<int>(cols), impl_->spectrum, nullptr, 1,
                                        static_cast<int>(half), flags);
@@ -177,7 +266,7 @@ RowFft::RowFft(Eigen::Index rows, Eigen::Index cols, bool measure)
                                                nullptr, 1, static_cast<int>(half), impl_->real,
                                                nullptr, 1, static_cast<int>(cols), flags);
   if (!impl_->plan || !impl_->inverse_plan) {
-    throw std::runtime_error("RowFft: FFTW could not plan a transform of this size");
+    throwPlanFailure("RowFft", rows, cols, rigour);
   }
 }
 
@@ -225,6 +314,9 @@ struct ColumnFft::Impl {
 };
 
 ColumnFft::ColumnFft(Eigen::Index rows, Eigen::Index cols, bool measure)
+    : ColumnFft(rows, cols, rigourOf(measure)) {}
+
+ColumnFft::ColumnFft(Eigen::Index rows, Eigen::Index cols, FftRigour rigour)
     : impl_(std::make_unique<Impl>()) {
   if (rows < 1 || cols < 1) {
     throw std::invalid_argument("ColumnFft: size must be at least 1 x 1, got " +
@@ -236,14 +328,14 @@ ColumnFft::ColumnFft(Eigen::Index rows, Eigen::Index cols, bool measure)
   if (!impl_->data) throw std::bad_alloc();
   const int n = static_cast<int>(rows);
   const int howmany = static_cast<int>(cols);
-  const unsigned flags = measure ? FFTW_MEASURE : FFTW_ESTIMATE;
-  std::lock_guard<std::mutex> lock(plannerMutex());
+  const unsigned flags = plannerFlags(rigour);
+  const std::unique_lock<std::mutex> lock = lockPlanner();
   impl_->forward_plan = fftw_plan_many_dft(1, &n, howmany, impl_->data, nullptr, howmany, 1,
                                            impl_->data, nullptr, howmany, 1, FFTW_FORWARD, flags);
   impl_->backward_plan = fftw_plan_many_dft(1, &n, howmany, impl_->data, nullptr, howmany, 1,
                                             impl_->data, nullptr, howmany, 1, FFTW_BACKWARD, flags);
   if (!impl_->forward_plan || !impl_->backward_plan) {
-    throw std::runtime_error("ColumnFft: FFTW could not plan a transform of this size");
+    throwPlanFailure("ColumnFft", rows, cols, rigour);
   }
 }
 

@@ -3,11 +3,25 @@
 // and along columns (complex). FFTW stays private to fft.cpp.
 // Plan once, execute many times. Planning is not thread-safe (guarded by a global mutex inside);
 // execute() on distinct plans is.
+//
+// Plans and wisdom. FFTW_ESTIMATE picks a plan from an operation-count model; FFTW_MEASURE and
+// FFTW_PATIENT time candidate plans and pick faster ones (960² pair: 10.8 ms ESTIMATE, 4.9 ms
+// PATIENT), but the timing makes their choice differ from run to run. The project therefore
+// ships FFTW *wisdom*: the plans FFTW_PATIENT chose once, for the sizes the experiments and the
+// benchmarks use (metrology/fftw_wisdom.txt, made by bench/make_fftw_wisdom.sh). The first plan
+// of a process imports it, so every plan of a listed size, ESTIMATE or not, is that fixed plan,
+// in every run and on every thread; a size not listed is planned with FFTW_ESTIMATE as before.
+// A fixed plan is deterministic, but a different plan than ESTIMATE's rounds differently: the
+// results move in the last bits (tests/metrology/fft_wisdom_test.cpp states and tests by how
+// much). FFTW rejects wisdom of another FFTW version or build, and a plan whose codelets the CPU
+// lacks is planned afresh: then everything is as without wisdom.
 
 #include <Eigen/Core>
 
 #include <complex>
 #include <memory>
+#include <string>
+#include <string_view>
 
 namespace smoothsim::metrology {
 
@@ -18,11 +32,18 @@ using RealGrid = Eigen::Array<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::Row
 
 /// A forward (r2c) and backward (c2r) 2-D plan pair of one size, with its own aligned buffers.
 /// Unnormalised like FFTW: inverse(forward(x)) = nx·ny·x.
+/// How hard the planner looks for a fast plan when no wisdom covers the size (FFTW_ESTIMATE,
+/// FFTW_MEASURE, FFTW_PATIENT; measured plans are faster but may differ from run to run), or
+/// kFromWisdom: only a plan that FFTW_PATIENT wisdom holds, else the constructor throws
+/// std::runtime_error (FFTW_WISDOM_ONLY | FFTW_PATIENT: is this size covered?).
+enum class FftRigour { kEstimate, kMeasure, kPatient, kFromWisdom };
+
 class Fft2d {
  public:
   /// Plans ny rows × nx columns (both ≥ 1). `measure` uses FFTW_MEASURE (slower to plan, faster to
   /// run: worth it when one size is executed many times), else FFTW_ESTIMATE.
   Fft2d(Eigen::Index ny, Eigen::Index nx, bool measure = false);
+  Fft2d(Eigen::Index ny, Eigen::Index nx, FftRigour rigour);
   ~Fft2d();
   Fft2d(const Fft2d&) = delete;
   Fft2d& operator=(const Fft2d&) = delete;
@@ -31,6 +52,8 @@ class Fft2d {
 
   [[nodiscard]] Eigen::Index rows() const;
   [[nodiscard]] Eigen::Index cols() const;
+  /// FFTW's description of the forward plan (fftw_sprint_plan): which algorithm and codelets.
+  [[nodiscard]] std::string planDescription() const;
 
   /// Forward transform of `in` (rows() × cols()) into `out` (rows() × (cols()/2+1); resized).
   void forward(const Eigen::Ref<const RealGrid>& in, ComplexGrid& out);
@@ -69,6 +92,7 @@ class RowFft {
  public:
   /// Plans `rows` transforms of length `cols` (both ≥ 1); `measure` as for Fft2d.
   RowFft(Eigen::Index rows, Eigen::Index cols, bool measure = false);
+  RowFft(Eigen::Index rows, Eigen::Index cols, FftRigour rigour);
   ~RowFft();
   RowFft(const RowFft&) = delete;
   RowFft& operator=(const RowFft&) = delete;
@@ -101,6 +125,7 @@ class ColumnFft {
  public:
   /// Plans `cols` transforms of length `rows` (both ≥ 1); `measure` as for Fft2d.
   ColumnFft(Eigen::Index rows, Eigen::Index cols, bool measure = false);
+  ColumnFft(Eigen::Index rows, Eigen::Index cols, FftRigour rigour);
   ~ColumnFft();
   ColumnFft(const ColumnFft&) = delete;
   ColumnFft& operator=(const ColumnFft&) = delete;
@@ -118,6 +143,18 @@ class ColumnFft {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+/// The wisdom shipped with the project (metrology/fftw_wisdom.txt, FFTW's text format), which
+/// the first plan of a process imports.
+[[nodiscard]] std::string_view shippedFftWisdom();
+/// Adds `wisdom` (FFTW's text format) to the planner's; false if FFTW rejects it (another
+/// version, a damaged text), which leaves the planner's wisdom as it was.
+bool importFftWisdom(std::string_view wisdom);
+/// The planner's wisdom in FFTW's text format: every plan made so far, with its rigour.
+[[nodiscard]] std::string exportFftWisdom();
+/// Forgets all wisdom (the shipped wisdom included: it is not imported again); plans made after
+/// this are planned afresh.
+void forgetFftWisdom();
 
 /// Frequency [cycles per unit of spacing] of FFT bin k of an n-point transform with spacing d:
 /// k/(n·d) for k ≤ (n−1)/2, else (k−n)/(n·d) (as numpy.fft.fftfreq). Half-spectrum columns

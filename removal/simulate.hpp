@@ -34,10 +34,12 @@ struct EngineOptions {
   int max_points_per_slice = 0;
   /// Keep a snapshot of the surface every this many passes, [0, 1000]; 0 = final surface only.
   int snapshot_every_passes = 1;
-  /// Plan FFTs with FFTW_MEASURE (slower planning, faster execution). Off by default: engine B
+  /// Plan FFTs with FFTW_MEASURE (slower planning, faster execution) where the shipped FFTW
+  /// wisdom has no plan (metrology/fft.hpp, "Plans and wisdom"). Off by default: engine B
   /// executes a few hundred FFTs over several box sizes, and measuring their plans costs more
   /// than it saves (Exp I group: ≈ 6 s with FFTW_ESTIMATE, 16 s with FFTW_MEASURE, see
-  /// BENCHMARKS.md); FFTW_MEASURE plans may also differ run to run (not bit-reproducible).
+  /// BENCHMARKS.md); FFTW_MEASURE plans may also differ run to run (not bit-reproducible), and
+  /// FFTW keeps them as wisdom for later plans of the same size in the process.
   bool fft_measure = false;
   /// Cap on the Newton iterations that re-balance a partial contact (p ≥ 0 clamp) at one dwell
   /// point, [1, 100000]. The iteration is monotone and ends exactly once the contact set stops

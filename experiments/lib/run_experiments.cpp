@@ -2,8 +2,8 @@
 // runExperiments, which run the steps of every group — execution, then smoothing and error
 // budget under each height reference — as independent tasks on threads (common/parallel_for.hpp).
 // Each task writes only its own slot and reads the shared setups, so a run on N threads gives
-// the results of one thread bit for bit (the FFTW planner is serialised in metrology/fft.cpp; the
-// experiments plan with FFTW_ESTIMATE, which does not depend on timing).
+// the results of one thread bit for bit (the FFTW planner is serialised in metrology/fft.cpp; its
+// plans, from the shipped wisdom or FFTW_ESTIMATE, do not depend on timing).
 
 #include <chrono>
 #include <cstddef>

@@ -6,7 +6,8 @@
 // Threads: the cases are independent and the core is re-entrant (no globals; the only shared
 // state is FFTW's planner, which metrology/fft.cpp serializes with a mutex: plans are created
 // and destroyed under it, only fftw_execute runs concurrently, FFTW manual §5.4). With the
-// default FFTW_ESTIMATE plans the results are bit-identical to a one-thread run.
+// default plans (the shipped wisdom's, else FFTW_ESTIMATE's; metrology/fft.hpp) the results are
+// bit-identical to a one-thread run.
 //
 // MPI: master/worker. Rank 0 hands out the cases dynamically: a rank asks for the next case
 // whenever one of its threads is free and sends the result back; rank 0 writes every case file

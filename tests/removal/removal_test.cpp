@@ -461,12 +461,24 @@ TEST_CASE("mass balance: removed volume = Σ k_p·F·v̄·dt in full contact", "
   }
 }
 
-TEST_CASE("engines A and B agree on a Φ40 mm part with path errors", "[removal][engines]") {
+namespace {
+
+/// A Φ40 mm part under a rigid-holder Φ20 pad, two crossed passes with offset, gradient and tilt
+/// errors (some pads lose contact): the engines' agreement case.
+struct PathErrorCase {
+  metrology::Surface part;
+  SimulationOptions options;
+  toolpath::Path path;
+  std::vector<toolpath::PathError> errors;
+};
+
+PathErrorCase pathErrorCase() {
+  PathErrorCase c;
   InitialSurfaceSpec spec = InitialSurfaceSpec::ExperimentI();
   spec.part_diameter_m = 40e-3;
   spec.spacing_m = 0.25e-3;
-  const metrology::Surface part = makeInitialSurface(spec);
-  SimulationOptions o;
+  c.part = makeInitialSurface(spec);
+  SimulationOptions& o = c.options;
   o.tool.pad_diameter_m = 20e-3;
   o.tool.spring_stiffness_N_per_m = 800.0;  // 5.1 kPa
   o.tool.backing_thickness_m = 0.0;  // rigid holder: 0.1 mrad tilts reach partial contact
@@ -477,14 +489,25 @@ TEST_CASE("engines A and B agree on a Φ40 mm part with path errors", "[removal]
   rs.step_m = 0.5e-3;
   rs.passes = 2;
   rs.pass_rotation_rad = std::numbers::pi / 2;
-  const toolpath::Path path = toolpath::planarPath(40e-3, rs);
-  std::vector<toolpath::PathError> errors(path.points.size());
-  for (std::size_t i = 0; i < errors.size(); ++i) {
-    const Eigen::Vector3d& q = path.points[i].position_m;
-    errors[i].normal_m = 0.3e-3 + 10e-3 * q.x();        // offset + gradient
-    errors[i].across_m = 0.2e-3 + 5e-3 * q.y();
-    errors[i].tilt_along_rad = 1e-4 * (0.5 + 20 * q.y());  // some pads lose contact
+  c.path = toolpath::planarPath(40e-3, rs);
+  c.errors.resize(c.path.points.size());
+  for (std::size_t i = 0; i < c.errors.size(); ++i) {
+    const Eigen::Vector3d& q = c.path.points[i].position_m;
+    c.errors[i].normal_m = 0.3e-3 + 10e-3 * q.x();        // offset + gradient
+    c.errors[i].across_m = 0.2e-3 + 5e-3 * q.y();
+    c.errors[i].tilt_along_rad = 1e-4 * (0.5 + 20 * q.y());  // some pads lose contact
   }
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("engines A and B agree on a Φ40 mm part with path errors", "[removal][engines]") {
+  PathErrorCase c = pathErrorCase();
+  const metrology::Surface& part = c.part;
+  const toolpath::Path& path = c.path;
+  const std::vector<toolpath::PathError>& errors = c.errors;
+  SimulationOptions& o = c.options;
   o.engine.type = EngineType::kFft;
   const SimulationResult b = simulate(o, part, path, errors);
   o.engine.type = EngineType::kExact;
@@ -510,6 +533,31 @@ TEST_CASE("engines A and B agree on a Φ40 mm part with path errors", "[removal]
   o.engine.type = EngineType::kFft;
   const SimulationResult b2 = simulate(o, part, path, errors);
   CHECK((b2.removal_m == b.removal_m).all());
+}
+
+// Another FFT plan of the same sizes rounds differently (metrology/fft.hpp, "Plans and wisdom":
+// the shipped wisdom's plans replace FFTW_ESTIMATE's for the listed sizes). Through 2 passes of
+// partial contact that moves engine B's removal only in the last digits: stated bound 1e-12 of
+// the removal rms (measured 2026-12-17: 2.2e-16), and the same contact counts. (Over the 12
+// passes of an experiment the partial-contact decisions amplify it: `experiment run all` with
+// the shipped wisdom moves summary.json's numbers by at most 2.4e-8, BENCHMARKS.md.)
+TEST_CASE("engine B: another FFT plan moves the removal by < 1e-12 of its rms", "[removal][engines]") {
+  PathErrorCase c = pathErrorCase();
+  c.options.engine.type = EngineType::kFft;
+  c.options.engine.fft_measure = false;  // FFTW_ESTIMATE (no wisdom lists these sizes)
+  const SimulationResult estimate = simulate(c.options, c.part, c.path, c.errors);
+  c.options.engine.fft_measure = true;   // FFTW_MEASURE: plans chosen by timing
+  const SimulationResult measured = simulate(c.options, c.part, c.path, c.errors);
+  const double n = static_cast<double>(c.part.validCount());
+  const auto rms = [&](const metrology::Grid& g) {
+    return std::sqrt(c.part.valid.select(g.square(), 0.0).sum() / n);
+  };
+  const double removal_rms = rms(estimate.removal_m);
+  const double diff_rms = rms(estimate.removal_m - measured.removal_m);
+  INFO("removal rms " << removal_rms * 1e9 << " nm, difference rms " << diff_rms * 1e9 << " nm");
+  CHECK(diff_rms <= 1e-12 * removal_rms);
+  CHECK(estimate.pressure.partial_contact_points == measured.pressure.partial_contact_points);
+  CHECK(estimate.pressure.lift_off_points == measured.pressure.lift_off_points);
 }
 
 TEST_CASE("options validation names the field", "[removal][options]") {

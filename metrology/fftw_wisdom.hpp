@@ -1,0 +1,13 @@
+#pragma once
+// The FFTW wisdom shipped with the project, as the lines of FFTW's text format
+// (metrology/fftw_wisdom.cpp, written by bench/make_fftw_wisdom; see metrology/fft.hpp,
+// "Plans and wisdom"). Private to the metrology module: callers use shippedFftWisdom().
+
+#include <cstddef>
+
+namespace smoothsim::metrology::detail {
+
+extern const char* const kShippedFftWisdomLines[];
+extern const std::size_t kShippedFftWisdomLineCount;
+
+}  // namespace smoothsim::metrology::detail
