@@ -147,14 +147,6 @@ Fft2d& Fft2d::operator=(Fft2d&&) noexcept = default;
 Eigen::Index Fft2d::rows() const { return impl_->ny; }
 Eigen::Index Fft2d::cols() const { return impl_->nx; }
 
-std::string Fft2d::planDescription() const {
-  char* text = fftw_sprint_plan(impl_->forward_plan);
-  if (!text) throw std::bad_alloc();
-  std::string out(text);
-  std::free(text);  // NOLINT(cppcoreguidelines-no-malloc): FFTW allocates it with malloc
-  return out;
-}
-
 void Fft2d::forward(const Eigen::Ref<const RealGrid>& in, ComplexGrid& out) {
   if (in.rows() != impl_->ny || in.cols() != impl_->nx) {
     throw std::invalid_argument("Fft2d::forward: expected " + std::to_string(impl_->ny) + " x " +

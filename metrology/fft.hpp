@@ -52,8 +52,6 @@ class Fft2d {
 
   [[nodiscard]] Eigen::Index rows() const;
   [[nodiscard]] Eigen::Index cols() const;
-  /// FFTW's description of the forward plan (fftw_sprint_plan): which algorithm and codelets.
-  [[nodiscard]] std::string planDescription() const;
 
   /// Forward transform of `in` (rows() × cols()) into `out` (rows() × (cols()/2+1); resized).
   void forward(const Eigen::Ref<const RealGrid>& in, ComplexGrid& out);

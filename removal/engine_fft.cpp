@@ -124,11 +124,18 @@ class FftEngine {
     const Eigen::Index tx0 = r.x0 / kTile, tx1 = (r.x0 + r.nx - 1) / kTile;
     constexpr double kInf = std::numeric_limits<double>::infinity();
     tile_min_.block(ty0, tx0, ty1 - ty0 + 1, tx1 - tx0 + 1) = kInf;
+    const Eigen::Index x_end = std::min(c.nx, (tx1 + 1) * kTile);
     for (Eigen::Index iy = ty0 * kTile; iy < std::min(c.ny, (ty1 + 1) * kTile); ++iy) {
-      for (Eigen::Index ix = tx0 * kTile; ix < std::min(c.nx, (tx1 + 1) * kTile); ++ix) {
-        if (c.valid(iy, ix) == 0.0) continue;
-        double& m = tile_min_(iy / kTile, ix / kTile);
-        m = std::min(m, h_u_(iy, ix));
+      const double* valid = &c.valid(iy, 0);
+      const double* h = &h_u_(iy, 0);
+      double* row_min = &tile_min_(iy / kTile, 0);
+      for (Eigen::Index tx = tx0; tx <= tx1; ++tx) {
+        // Branch-free: an invalid pixel offers +∞ (as if skipped).
+        double m = row_min[tx];
+        for (Eigen::Index ix = tx * kTile; ix < std::min(x_end, (tx + 1) * kTile); ++ix) {
+          m = std::min(m, valid[ix] != 0.0 ? h[ix] : kInf);
+        }
+        row_min[tx] = m;
       }
     }
     const Eigen::Index cy0 = ty0 / kCoarse, cy1 = ty1 / kCoarse;
@@ -341,6 +348,8 @@ class FftEngine {
       if (t <= 0.0) {
         const auto [iy, ix] = cand_px_[i];
         correction_(iy - box.y0, ix - box.x0) -= scale * t * blend(f, speed_bordered_, k, iy, ix);
+        correction_rows_.first = std::min<Eigen::Index>(correction_rows_.first, iy - box.y0);
+        correction_rows_.second = std::max<Eigen::Index>(correction_rows_.second, iy - box.y0);
         *lifted_a += cand_a_[i];
         *partial = *partial || t < 0.0;
       }
@@ -403,13 +412,15 @@ class FftEngine {
     for (int i = 0; i < kBoxGrids; ++i) {
       new (grids[i]) Eigen::Map<Grid>(box_grids_.view(i, box.ny, box.nx));
     }
+    splat_rows_.assign(static_cast<std::size_t>(box.ny), 0);
+    correction_rows_ = {box.ny, -1};
 
     // The held surface: h_u = T ⊛ h on the canvas; M = Σ valid·h_u·χ(· − g)·dA on the box
     // (input restricted to the region, so the wrap cannot alias).
     fft_.executeForwardFrom(st.h);
     fft_.spectrumBuffer() *= transfer_;
     fft_.executeInverse();
-    mean_input_.setZero();
+    zeroOutside(mean_input_, ry, rx, region.ny, region.nx);
     mean_input_.block(ry, rx, region.ny, region.nx) =
         h_u_.block(region.y0, region.x0, region.ny, region.nx) *
         c.valid.block(region.y0, region.x0, region.ny, region.nx);
@@ -471,6 +482,7 @@ class FftEngine {
                                f.g.y() * (static_cast<double>(gy) - d.centre_px.y()) * c.dy;
           const double wt = f.w[cy][cx] * d.dt_s;
           const Eigen::Index by = gy - box.y0, bx = gx - box.x0;
+          splat_rows_[static_cast<std::size_t>(by)] = 1;
           d_w_(by, bx) += wt * (base + lever);
           d_t_(by, bx) += wt;
           if (tilt_) {
@@ -514,7 +526,25 @@ class FftEngine {
         st.removal(cy, cx) += dz;
       }
     }
-    for (Eigen::Map<Grid>* g : {&d_w_, &d_t_, &d_gx_, &d_gy_, &correction_}) g->setZero();
+    // Back to zero for the next slice: only the rows this one wrote.
+    for (Eigen::Index by = 0; by < box.ny; ++by) {
+      if (!splat_rows_[static_cast<std::size_t>(by)]) continue;
+      for (Eigen::Map<Grid>* g : {&d_w_, &d_t_, &d_gx_, &d_gy_}) g->row(by).setZero();
+    }
+    if (correction_rows_.second >= correction_rows_.first) {
+      correction_.middleRows(correction_rows_.first,
+                             correction_rows_.second - correction_rows_.first + 1)
+          .setZero();
+    }
+  }
+
+  /// Sets g to zero outside its ny × nx block at (y0, x0) (which the caller then overwrites).
+  static void zeroOutside(Eigen::Map<Grid>& g, Eigen::Index y0, Eigen::Index x0, Eigen::Index ny,
+                          Eigen::Index nx) {
+    g.topRows(y0).setZero();
+    g.bottomRows(g.rows() - y0 - ny).setZero();
+    g.block(y0, 0, ny, x0).setZero();
+    g.block(y0, x0 + nx, ny, g.cols() - x0 - nx).setZero();
   }
 
   const SimulationOptions& options_;
@@ -536,6 +566,8 @@ class FftEngine {
   Eigen::Map<Grid> d_w_{nullptr, 0, 0}, d_t_{nullptr, 0, 0}, d_gx_{nullptr, 0, 0};
   Eigen::Map<Grid> d_gy_{nullptr, 0, 0}, correction_{nullptr, 0, 0}, conv_{nullptr, 0, 0};
   Eigen::Map<Grid> mean_field_{nullptr, 0, 0}, mean_input_{nullptr, 0, 0};
+  std::vector<char> splat_rows_;  ///< box rows the slice's splats wrote (to zero after it)
+  std::pair<Eigen::Index, Eigen::Index> correction_rows_{0, -1};  ///< first, last row it wrote
   std::vector<TileBox> boxes_;
   std::vector<TileSpan> columns_, rows_;
   std::vector<TailPixel> tail_;          ///< the scanned pixels of the current point, in scan order
