@@ -8,13 +8,15 @@
 // FFTW_PATIENT time candidate plans and pick faster ones (960² pair: 10.8 ms ESTIMATE, 4.9 ms
 // PATIENT), but the timing makes their choice differ from run to run. The project therefore
 // ships FFTW *wisdom*: the plans FFTW_PATIENT chose once, for the sizes the experiments and the
-// benchmarks use (metrology/fftw_wisdom.txt, made by bench/make_fftw_wisdom.sh). The first plan
-// of a process imports it, so every plan of a listed size, ESTIMATE or not, is that fixed plan,
-// in every run and on every thread; a size not listed is planned with FFTW_ESTIMATE as before.
-// A fixed plan is deterministic, but a different plan than ESTIMATE's rounds differently: the
-// results move in the last bits (tests/metrology/fft_wisdom_test.cpp states and tests by how
-// much). FFTW rejects wisdom of another FFTW version or build, and a plan whose codelets the CPU
-// lacks is planned afresh: then everything is as without wisdom.
+// benchmarks use (metrology/fftw_wisdom.cpp, written by bench/make_fftw_wisdom from the list
+// bench/fftw_wisdom_sizes.txt). The first plan of a process imports it, so every plan of a
+// listed size, ESTIMATE or not, is that fixed plan, in every run and on every thread; a size not
+// listed is planned as before. A fixed plan is deterministic, but a different plan than
+// ESTIMATE's rounds differently: results move in the last bits (tests/metrology/
+// fft_wisdom_test.cpp and tests/removal/removal_test.cpp state and test by how much). FFTW
+// rejects wisdom of another FFTW version; wisdom naming codelets the CPU lacks is dropped by
+// FFTW's planner, which plans the size afresh (by FFTW's design; not testable on this machine):
+// results are then as without wisdom.
 
 #include <Eigen/Core>
 
@@ -30,18 +32,19 @@ using ComplexGrid =
     Eigen::Array<std::complex<double>, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 using RealGrid = Eigen::Array<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
-/// A forward (r2c) and backward (c2r) 2-D plan pair of one size, with its own aligned buffers.
-/// Unnormalised like FFTW: inverse(forward(x)) = nx·ny·x.
 /// How hard the planner looks for a fast plan when no wisdom covers the size (FFTW_ESTIMATE,
 /// FFTW_MEASURE, FFTW_PATIENT; measured plans are faster but may differ from run to run), or
 /// kFromWisdom: only a plan that FFTW_PATIENT wisdom holds, else the constructor throws
 /// std::runtime_error (FFTW_WISDOM_ONLY | FFTW_PATIENT: is this size covered?).
 enum class FftRigour { kEstimate, kMeasure, kPatient, kFromWisdom };
 
+/// A forward (r2c) and backward (c2r) 2-D plan pair of one size, with its own aligned buffers.
+/// Unnormalised like FFTW: inverse(forward(x)) = nx·ny·x.
 class Fft2d {
  public:
-  /// Plans ny rows × nx columns (both ≥ 1). `measure` uses FFTW_MEASURE (slower to plan, faster to
-  /// run: worth it when one size is executed many times), else FFTW_ESTIMATE.
+  /// Plans ny rows × nx columns (both ≥ 1): from the wisdom if it holds the size, else `measure`
+  /// uses FFTW_MEASURE (slower to plan, faster to run: worth it when one size is executed many
+  /// times), else FFTW_ESTIMATE.
   Fft2d(Eigen::Index ny, Eigen::Index nx, bool measure = false);
   Fft2d(Eigen::Index ny, Eigen::Index nx, FftRigour rigour);
   ~Fft2d();
@@ -142,7 +145,7 @@ class ColumnFft {
   std::unique_ptr<Impl> impl_;
 };
 
-/// The wisdom shipped with the project (metrology/fftw_wisdom.txt, FFTW's text format), which
+/// The wisdom shipped with the project (metrology/fftw_wisdom.cpp, in FFTW's text format), which
 /// the first plan of a process imports.
 [[nodiscard]] std::string_view shippedFftWisdom();
 /// Adds `wisdom` (FFTW's text format) to the planner's; false if FFTW rejects it (another
