@@ -1,9 +1,9 @@
-// make_fftw_wisdom SIZES OUT.cpp — plans every transform listed in SIZES with FFTW_PATIENT
-// through the project's own wrappers (so the wisdom matches their layouts exactly) and writes
-// the wisdom as the source file metrology/fftw_wisdom.cpp (see metrology/fft.hpp, "Plans and
-// wisdom"). bench/fftw_wisdom_sizes.txt lists the sizes and says where each comes from;
-// regenerate after adding a size or changing a wrapper's layout:
-//   build/bin/make_fftw_wisdom bench/fftw_wisdom_sizes.txt metrology/fftw_wisdom.cpp
+// make_fftw_wisdom SIZES OUT — plans every transform listed in SIZES with FFTW_PATIENT through
+// the project's own wrappers (so the wisdom matches their layouts exactly) and writes the wisdom
+// in FFTW's text format to OUT, metrology/fftw_wisdom.txt, which the build compiles in (see
+// metrology/fft.hpp, "Plans and wisdom"). bench/fftw_wisdom_sizes.txt lists the sizes and says
+// where each comes from; regenerate after adding a size or changing a wrapper's layout:
+//   build/bin/make_fftw_wisdom bench/fftw_wisdom_sizes.txt metrology/fftw_wisdom.txt
 // Planning takes minutes (PATIENT times many candidate plans); run it on an idle machine, since
 // a loaded one measures the candidates badly (the plan stays valid, only slower).
 #include <chrono>
@@ -54,10 +54,10 @@ std::vector<Size> readSizes(const std::string& path) {
 
 int main(int argc, char** argv) {
   if (argc != 3) {
-    std::cerr << "usage: make_fftw_wisdom SIZES OUT.cpp\n"
+    std::cerr << "usage: make_fftw_wisdom SIZES OUT\n"
                  "  plans each size of SIZES (lines 'fft2d|rows|cols ROWS COLS', # comments)\n"
-                 "  with FFTW_PATIENT and writes the wisdom as a C++ source (metrology/\n"
-                 "  fftw_wisdom.cpp). Minutes of planning; run on an idle machine.\n";
+                 "  with FFTW_PATIENT and writes the wisdom, FFTW's text format, to OUT\n"
+                 "  (metrology/fftw_wisdom.txt). Minutes of planning; run on an idle machine.\n";
     return 2;
   }
   try {
@@ -80,23 +80,9 @@ int main(int argc, char** argv) {
                    s.kind.c_str(), s.a, s.b, dt);
     }
     const std::string wisdom = m::exportFftWisdom();
-    std::ostringstream out;
-    out << "// FFTW wisdom: the plans FFTW_PATIENT chose for the sizes of bench/fftw_wisdom_sizes.txt\n"
-           "// (metrology/fft.hpp, \"Plans and wisdom\"). Written by bench/make_fftw_wisdom: do not edit.\n"
-           "// clang-format off\n"
-           "#include \"metrology/fftw_wisdom.hpp\"\n\n"
-           "namespace smoothsim::metrology::detail {\n\n"
-           "const char* const kShippedFftWisdomLines[] = {\n";
-    std::istringstream lines(wisdom);
-    std::size_t count = 0;
-    for (std::string line; std::getline(lines, line); ++count) {
-      if (line.find(")w\"") != std::string::npos) throw std::runtime_error("unexpected wisdom text");
-      out << "    R\"w(" << line << ")w\",\n";
-    }
-    out << "};\nconst std::size_t kShippedFftWisdomLineCount = " << count
-        << ";\n\n}  // namespace smoothsim::metrology::detail\n";
-    smoothsim::io::writeTextAtomically(argv[2], out.str());
-    std::fprintf(stderr, "%zu sizes, %zu lines of wisdom in %.0f s -> %s\n", sizes.size(), count,
+    smoothsim::io::writeTextAtomically(argv[2], wisdom);
+    std::fprintf(stderr, "%zu sizes, %zu bytes of wisdom in %.0f s -> %s\n", sizes.size(),
+                 wisdom.size(),
                  std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
                  argv[2]);
   } catch (const std::exception& e) {

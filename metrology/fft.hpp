@@ -8,7 +8,7 @@
 // FFTW_PATIENT time candidate plans and pick faster ones (960² pair: 10.8 ms ESTIMATE, 4.9 ms
 // PATIENT), but the timing makes their choice differ from run to run. The project therefore
 // ships FFTW *wisdom*: the plans FFTW_PATIENT chose once, for the sizes the experiments and the
-// benchmarks use (metrology/fftw_wisdom.cpp, written by bench/make_fftw_wisdom from the list
+// benchmarks use (metrology/fftw_wisdom.txt, written by bench/make_fftw_wisdom from the list
 // bench/fftw_wisdom_sizes.txt). The first plan of a process imports it, so every plan of a
 // listed size, ESTIMATE or not, is that fixed plan, in every run and on every thread; a size not
 // listed is planned as before. A fixed plan is deterministic, but a different plan than
@@ -145,7 +145,7 @@ class ColumnFft {
   std::unique_ptr<Impl> impl_;
 };
 
-/// The wisdom shipped with the project (metrology/fftw_wisdom.cpp, in FFTW's text format), which
+/// The wisdom shipped with the project (metrology/fftw_wisdom.txt, FFTW's text format), which
 /// the first plan of a process imports.
 [[nodiscard]] std::string_view shippedFftWisdom();
 /// Adds `wisdom` (FFTW's text format) to the planner's; false if FFTW rejects it (another
