@@ -6,7 +6,6 @@
 //   build/bin/make_fftw_wisdom bench/fftw_wisdom_sizes.txt metrology/fftw_wisdom.txt
 // Planning takes minutes (PATIENT times many candidate plans); run it on an idle machine, since
 // a loaded one measures the candidates badly (the plan stays valid, only slower).
-#include <chrono>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -15,6 +14,7 @@
 #include <vector>
 
 #include "common/io/atomic_file.hpp"
+#include "common/stopwatch.hpp"
 #include "metrology/fft.hpp"
 
 namespace {
@@ -64,10 +64,10 @@ int main(int argc, char** argv) {
     namespace m = smoothsim::metrology;
     const std::vector<Size> sizes = readSizes(argv[1]);
     m::forgetFftWisdom();  // measure afresh, not from the wisdom shipped now
-    const auto start = std::chrono::steady_clock::now();
+    const auto start = smoothsim::Clock::now();
     for (std::size_t i = 0; i < sizes.size(); ++i) {
       const Size& s = sizes[i];
-      const auto t0 = std::chrono::steady_clock::now();
+      const auto t0 = smoothsim::Clock::now();
       if (s.kind == "fft2d") {
         m::Fft2d plan(s.a, s.b, FftRigour::kPatient);
       } else if (s.kind == "rows") {
@@ -75,16 +75,13 @@ int main(int argc, char** argv) {
       } else {
         m::ColumnFft plan(s.a, s.b, FftRigour::kPatient);
       }
-      const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       std::fprintf(stderr, "[%zu/%zu] %s %ld x %ld planned in %.1f s\n", i + 1, sizes.size(),
-                   s.kind.c_str(), s.a, s.b, dt);
+                   s.kind.c_str(), s.a, s.b, smoothsim::secondsSince(t0));
     }
     const std::string wisdom = m::exportFftWisdom();
     smoothsim::io::writeTextAtomically(argv[2], wisdom);
     std::fprintf(stderr, "%zu sizes, %zu bytes of wisdom in %.0f s -> %s\n", sizes.size(),
-                 wisdom.size(),
-                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
-                 argv[2]);
+                 wisdom.size(), smoothsim::secondsSince(start), argv[2]);
   } catch (const std::exception& e) {
     std::cerr << "make_fftw_wisdom: " << e.what() << "\n";
     return 1;
